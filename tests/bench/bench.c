@@ -1,12 +1,18 @@
 /* `make bench`: runs every bench_* function and prints one table.
  * SPDX-License-Identifier: MIT
  */
+#if defined(__linux__) && !defined(_GNU_SOURCE)
+#define _GNU_SOURCE /* sched_setaffinity: the benchmarks run on one core */
+#endif
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include "bench.h"
+#ifdef __linux__
+#include <sched.h>
+#endif
 
 static const struct {
     const char *name;
@@ -78,11 +84,39 @@ static void print_machine(void)
         }
         fclose(f);
     }
-#ifdef __VERSION__
-    printf("compiler: %s %s\n", "gcc-compatible", __VERSION__);
+#if defined(__clang__)
+    printf("compiler: clang %s\n", __clang_version__);
+#elif defined(__GNUC__)
+    printf("compiler: gcc %s\n", __VERSION__);
+#else
+    printf("compiler: unknown C99 compiler\n");
 #endif
     printf("flags:    %s\n", USTB_FLAGS);
-    printf("cpu:      %s (one core, single-threaded)\n\n", cpu);
+    {
+        const char *pinned = "not pinned";
+        double load = -1;
+#ifdef __linux__
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(0, &set);
+        if (sched_setaffinity(0, sizeof set, &set) == 0) {
+            pinned = "pinned to CPU 0";
+        }
+#endif
+        f = fopen("/proc/loadavg", "r");
+        if (f != NULL) {
+            if (fscanf(f, "%lf", &load) != 1) {
+                load = -1;
+            }
+            fclose(f);
+        }
+        printf("cpu:      %s (single-threaded, %s)\n", cpu, pinned);
+        if (load >= 0) {
+            printf("load:     %.2f (1-minute average at start; above 0.5 means other work "
+                   "shared the machine)\n", load);
+        }
+        printf("\n");
+    }
 }
 
 int main(int argc, char **argv)
@@ -90,23 +124,34 @@ int main(int argc, char **argv)
     size_t out_bytes = (size_t)2 << 30, scratch_bytes = (size_t)1 << 30;
     unsigned char *mem = (unsigned char *)malloc(out_bytes + scratch_bytes);
     size_t i;
+    int pass;
     if (mem == NULL) {
         fprintf(stderr, "bench: cannot reserve arenas\n");
         return 1;
     }
     print_machine();
-    printf("| %-12s | %-22s | %10s | %10s | %9s | %9s | %8s | %s |\n", "stage", "case",
-           "vertices", "ms", "ns/vert", "Mvert/s", "B/vert", "note");
-    printf("|--------------|------------------------|------------|------------|-----------|"
-           "-----------|----------|------|\n");
-    for (i = 0; i < sizeof benches / sizeof benches[0]; i++) {
-        ustb b;
-        if (argc > 1 && strstr(benches[i].name, argv[1]) == NULL) {
-            continue;
+    /* The combined table first (issue 9), then each module's own rows. */
+    for (pass = 0; pass < 2; pass++) {
+        int headed = 0;
+        for (i = 0; i < sizeof benches / sizeof benches[0]; i++) {
+            ustb b;
+            int is_table = strcmp(benches[i].name, "table") == 0;
+            if (is_table != (pass == 0) ||
+                (argc > 1 && strstr(benches[i].name, argv[1]) == NULL)) {
+                continue;
+            }
+            if (pass == 1 && !headed) {
+                printf("\nModule details:\n\n");
+                printf("| %-12s | %-22s | %10s | %10s | %9s | %9s | %8s | %s |\n", "stage",
+                       "case", "vertices", "ms", "ns/vert", "Mvert/s", "B/vert", "note");
+                printf("|--------------|------------------------|------------|------------|"
+                       "-----------|-----------|----------|------|\n");
+                headed = 1;
+            }
+            ust_arena_init(&b.out, mem, out_bytes);
+            ust_arena_init(&b.scratch, mem + out_bytes, scratch_bytes);
+            benches[i].fn(&b);
         }
-        ust_arena_init(&b.out, mem, out_bytes);
-        ust_arena_init(&b.scratch, mem + out_bytes, scratch_bytes);
-        benches[i].fn(&b);
     }
     free(mem);
     return 0;
