@@ -26,7 +26,13 @@ static const struct {
 double ustb_now(void)
 {
     struct timespec ts;
+    /* CPU time of this thread, not wall time: on a shared machine another job taking the
+     * core does not count against the benchmark (cache sharing still does). */
+#ifdef CLOCK_THREAD_CPUTIME_ID
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+#else
     clock_gettime(CLOCK_MONOTONIC, &ts);
+#endif
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
@@ -110,7 +116,7 @@ static void print_machine(void)
             }
             fclose(f);
         }
-        printf("cpu:      %s (single-threaded, %s)\n", cpu, pinned);
+        printf("cpu:      %s (single-threaded, %s; times are thread CPU time)\n", cpu, pinned);
         if (load >= 0) {
             printf("load:     %.2f (1-minute average at start; above 0.5 means other work "
                    "shared the machine)\n", load);
@@ -129,6 +135,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench: cannot reserve arenas\n");
         return 1;
     }
+    /* Touch every page once: otherwise the first run over fresh memory pays the kernel's
+     * page faults (about 2x the tessellation time at 400^2), which a long-lived arena, the
+     * way the library is meant to be used, never does. */
+    memset(mem, 0, out_bytes + scratch_bytes);
     print_machine();
     /* The combined table first (issue 9), then each module's own rows. */
     for (pass = 0; pass < 2; pass++) {

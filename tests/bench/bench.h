@@ -20,7 +20,7 @@ typedef struct ustb {
 USTB_LIST(X)
 #undef X
 
-/* Seconds from a monotonic clock. */
+/* Seconds of this thread's CPU time (a monotonic clock where that is missing). */
 double ustb_now(void);
 
 /* Prints one row: stage, case, vertex count, seconds for one run, peak arena bytes

@@ -234,11 +234,13 @@ static void table_row(const char *part, uint32_t side, const char *stage, double
 static int stage(stage_ctx *c, int which, const char *part, table_ref *ref, size_t *live)
 {
     double v = (double)c->side * c->side, sec, nsv, min_seconds;
+
     size_t base, peak;
     char note[128];
     c->stage = which;
-    /* About a second of repetitions where one run is short; one run where it is long. */
-    min_seconds = v <= 1e5 ? 0.5 : 0.0;
+    /* Repetitions for half a second (the best run counts), a single run where one takes
+     * longer: a single cold run of a short stage measured 2-3x its steady time here. */
+    min_seconds = 0.5;
     c->keep = false;
     ust_arena_reset_high_water(c->scratch);
     base = c->out->used;
@@ -375,7 +377,9 @@ void bench_table(ustb *b)
     static const struct {
         const char *path, *label;
     } parts[] = {{"fixtures/iges/hood.igs", "hood"}, {"fixtures/iges/dome.igs", "dome"}};
-    const char *only = getenv("USTB_TABLE_MAX");
+    /* USTB_TABLE_MAX=400 stops at that grid, USTB_TABLE_PART=dome runs one part: for
+     * quick looks; the recorded table is the whole one. */
+    const char *only = getenv("USTB_TABLE_MAX"), *part = getenv("USTB_TABLE_PART");
     uint32_t max_side = only != NULL ? (uint32_t)strtoul(only, NULL, 10) : 2000u;
     ust_material mat;
     table_part fan;
@@ -386,7 +390,7 @@ void bench_table(ustb *b)
     }
     ustb_printf("Pipeline on one core (ratio: time per vertex over the stage's 40x40 figure; "
                 "B/vert: peak arena bytes per grid vertex)%s\n\n",
-                max_side < 2000 ? " -- grids limited by USTB_TABLE_MAX" : "");
+                max_side < 2000 || part != NULL ? " -- limited by USTB_TABLE_MAX/PART" : "");
     ustb_printf("| part  | grid      | stage            |         ms |   ns/vert |  ratio |"
                 "   Mvert/s |  B/vert | note |\n");
     ustb_printf("|-------|-----------|------------------|------------|-----------|--------|"
@@ -396,6 +400,9 @@ void bench_table(ustb *b)
         table_part p;
         table_ref ref;
         memset(&ref, 0, sizeof ref);
+        if (part != NULL && strcmp(part, parts[i].label) != 0) {
+            continue;
+        }
         if (!load_part(parts[i].path, parts[i].label, &p, &b->out, &b->scratch)) {
             continue;
         }
@@ -406,7 +413,7 @@ void bench_table(ustb *b)
         }
         ust_arena_restore(&b->out, m0);
     }
-    if (load_part("fixtures/iges/fan.igs", "fan", &fan, &b->out, &b->scratch)) {
+    if (part == NULL && load_part("fixtures/iges/fan.igs", "fan", &fan, &b->out, &b->scratch)) {
         table1(b, &fan);
     }
 }
