@@ -92,6 +92,10 @@ typedef struct ust_rvertex {
     ust_real spec;  /* specular term added as 255 spec (style.lut) */
 } ust_rvertex;
 
+/* A screen-space vertex at (x, y) with depth z in colour c, for flat drawing: ramp
+ * coordinate 0, shade 1, no specular term. Time: O(1). */
+UST_API ust_rvertex ust_rvertex_make(ust_real x, ust_real y, ust_real z, ust_rgb c);
+
 /* ---- Framebuffer --------------------------------------------------------------- */
 
 /* Bytes of `out` that ust_raster_alloc takes for w x h (0 if the size is invalid). Time: O(1). */

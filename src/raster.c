@@ -780,3 +780,16 @@ void ust_raster_frame(ust_raster *r, int32_t x0, int32_t y0, int32_t x1, int32_t
     ust_raster_rect(r, x0, y0 + 1, x0 + 1, y1 - 1, c, NULL);
     ust_raster_rect(r, x1 - 1, y0 + 1, x1, y1 - 1, c, NULL);
 }
+
+ust_rvertex ust_rvertex_make(ust_real x, ust_real y, ust_real z, ust_rgb c)
+{
+    ust_rvertex v;
+    v.x = x;
+    v.y = y;
+    v.z = z;
+    v.c = c;
+    v.s = UST_R(0.0);
+    v.shade = UST_R(1.0);
+    v.spec = UST_R(0.0);
+    return v;
+}

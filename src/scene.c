@@ -171,19 +171,6 @@ const char *usti_num(char *buf, ust_real v)
     return buf;
 }
 
-ust_rvertex usti_sv(ust_real x, ust_real y, ust_real z, ust_rgb c)
-{
-    ust_rvertex v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    v.c = c;
-    v.s = UST_R(0.0);
-    v.shade = UST_R(1.0);
-    v.spec = UST_R(0.0);
-    return v;
-}
-
 /* ---- Geometry helpers ------------------------------------------------------------------ */
 
 bool usti_bbox(const ust_vec3 *p, size_t n, ust_vec3 *lo, ust_vec3 *hi)
@@ -278,8 +265,8 @@ void usti_draw_triad(usti_canvas *c, const ust_view *v, int32_t x, int32_t y, in
         /* The axis in camera coordinates: right and up components. */
         ust_vec3 a = usti_v3(k == 0 ? 1 : 0, k == 1 ? 1 : 0, k == 2 ? 1 : 0);
         ust_real dx = usti_v3_dot(a, v->right), dy = usti_v3_dot(a, v->up);
-        ust_rvertex p = usti_sv((ust_real)x, (ust_real)y, 0, col[k]);
-        ust_rvertex q = usti_sv((ust_real)x + dx * (ust_real)len, (ust_real)y - dy * (ust_real)len,
+        ust_rvertex p = ust_rvertex_make((ust_real)x, (ust_real)y, 0, col[k]);
+        ust_rvertex q = ust_rvertex_make((ust_real)x + dx * (ust_real)len, (ust_real)y - dy * (ust_real)len,
                                 0, col[k]);
         ust_raster_line(&c->r, &p, &q, &s);
         ust_raster_text_at(&c->r, (int32_t)(q.x + dx * (ust_real)(4 * c->sc)),
@@ -670,7 +657,7 @@ static void strain_blank(usti_canvas *c, const ust_blank *b, const ust_scalar_fi
                 for (q = 0; q < 3; q++) {
                     ust_vec2 p = b->pos[vi[k][q]];
                     ust_real x = f->per_triangle ? f->values[t] : f->values[vi[k][q]];
-                    v[q] = usti_sv(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, grey);
+                    v[q] = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, grey);
                     if (!usti_isfinite(x)) {
                         nan = true;
                         continue;
@@ -699,8 +686,8 @@ static void strain_blank(usti_canvas *c, const ust_blank *b, const ust_scalar_fi
     s.width = (ust_real)c->sc + UST_R(0.5);
     for (i = 0; i < b->outline_count; i++) {
         ust_vec2 p = b->outline[i], q = b->outline[(i + 1) % b->outline_count];
-        ust_rvertex a = usti_sv(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, c->o.foreground);
-        ust_rvertex e = usti_sv(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0, c->o.foreground);
+        ust_rvertex a = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, c->o.foreground);
+        ust_rvertex e = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0, c->o.foreground);
         ust_raster_line(&c->r, &a, &e, &s);
     }
 }

@@ -474,8 +474,8 @@ static void label(usti_canvas *c, const ust_view *v, ust_vec3 p, int32_t dx, int
         return;
     }
     ust_raster_style_overlay(&st);
-    a = usti_sv(s.x, s.y, 0, c->o.foreground);
-    b = usti_sv(s.x + (ust_real)(dx * c->sc), s.y + (ust_real)(dy * c->sc), 0, c->o.foreground);
+    a = ust_rvertex_make(s.x, s.y, 0, c->o.foreground);
+    b = ust_rvertex_make(s.x + (ust_real)(dx * c->sc), s.y + (ust_real)(dy * c->sc), 0, c->o.foreground);
     ust_raster_line(&c->r, &a, &b, &st);
     ust_raster_text_at(&c->r, (int32_t)b.x + (dx >= 0 ? 2 : -2) * c->sc, (int32_t)b.y,
                        (dx >= 0 ? UST_ANCHOR_LEFT : UST_ANCHOR_RIGHT) | UST_ANCHOR_VCENTER, text,

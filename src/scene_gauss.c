@@ -100,9 +100,9 @@ static void draw_arrow(usti_canvas *c, const ust_view *v, ust_vec3 d, ust_rgb co
         if (l > UST_R(0.5)) {
             ust_real ux = dx / l, uy = dy / l;
             ust_raster_style_default(&ts);
-            t[0] = usti_sv(sb.x + ux * hl, sb.y + uy * hl, st.z, col);
-            t[1] = usti_sv(sb.x - uy * hw, sb.y + ux * hw, sb.z, col);
-            t[2] = usti_sv(sb.x + uy * hw, sb.y - ux * hw, sb.z, col);
+            t[0] = ust_rvertex_make(sb.x + ux * hl, sb.y + uy * hl, st.z, col);
+            t[1] = ust_rvertex_make(sb.x - uy * hw, sb.y + ux * hw, sb.z, col);
+            t[2] = ust_rvertex_make(sb.x + uy * hw, sb.y - ux * hw, sb.z, col);
             ts.flags = UST_RS_DEPTH_TEST | UST_RS_FLAT;
             ust_raster_tri(&c->r, t, &ts);
             int32_t x = (int32_t)(sb.x + ux * (hl + 6 * (ust_real)c->sc));

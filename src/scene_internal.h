@@ -63,9 +63,6 @@ size_t usti_surface_scratch_size(uint32_t m, uint32_t n, bool sort);
 /* Formats v with 4 significant digits into buf (32 bytes) and returns buf. */
 const char *usti_num(char *buf, ust_real v);
 
-/* A screen-space vertex at (x, y), depth z, colour c. */
-ust_rvertex usti_sv(ust_real x, ust_real y, ust_real z, ust_rgb c);
-
 /* A 2D mapping from plane coordinates (mm, y up) to pixels (y down): a uniform scale
  * that fits [x0, x1] x [y0, y1] into the pixel box (bx, by, bw, bh), centred. */
 typedef struct usti_map2 {

@@ -150,14 +150,14 @@ static void draw_plane_grid(usti_canvas *c, const usti_map2 *mp, const ust_vec2 
             /* A flipped triangle has the opposite orientation of its parameter cell. */
             ust_real o1 = (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
             ust_real o2 = (pc.x - pa.x) * (pd.y - pa.y) - (pc.y - pa.y) * (pd.x - pa.x);
-            t1[0] = usti_sv(usti_map2_x(mp, pa.x), usti_map2_y(mp, pa.y), 0,
+            t1[0] = ust_rvertex_make(usti_map2_x(mp, pa.x), usti_map2_y(mp, pa.y), 0,
                             mark && !(o1 > 0) ? flip : fill);
-            t1[1] = usti_sv(usti_map2_x(mp, pb.x), usti_map2_y(mp, pb.y), 0, fill);
-            t1[2] = usti_sv(usti_map2_x(mp, pc.x), usti_map2_y(mp, pc.y), 0, fill);
-            t2[0] = usti_sv(usti_map2_x(mp, pa.x), usti_map2_y(mp, pa.y), 0,
+            t1[1] = ust_rvertex_make(usti_map2_x(mp, pb.x), usti_map2_y(mp, pb.y), 0, fill);
+            t1[2] = ust_rvertex_make(usti_map2_x(mp, pc.x), usti_map2_y(mp, pc.y), 0, fill);
+            t2[0] = ust_rvertex_make(usti_map2_x(mp, pa.x), usti_map2_y(mp, pa.y), 0,
                             mark && !(o2 > 0) ? flip : fill);
             t2[1] = t1[2];
-            t2[2] = usti_sv(usti_map2_x(mp, pd.x), usti_map2_y(mp, pd.y), 0, fill);
+            t2[2] = ust_rvertex_make(usti_map2_x(mp, pd.x), usti_map2_y(mp, pd.y), 0, fill);
             ust_raster_tri(&c->r, t1, &s);
             ust_raster_tri(&c->r, t2, &s);
         }
@@ -167,8 +167,8 @@ static void draw_plane_grid(usti_canvas *c, const usti_map2 *mp, const ust_vec2 
         bool on = i == 0 || i == m - 1 || i % step == 0;
         for (j = 0; on && j + 1 < n; j++) {
             ust_vec2 a = p[(size_t)i * n + j], b = p[(size_t)i * n + j + 1];
-            ust_rvertex va = usti_sv(usti_map2_x(mp, a.x), usti_map2_y(mp, a.y), 0, line);
-            ust_rvertex vb = usti_sv(usti_map2_x(mp, b.x), usti_map2_y(mp, b.y), 0, line);
+            ust_rvertex va = ust_rvertex_make(usti_map2_x(mp, a.x), usti_map2_y(mp, a.y), 0, line);
+            ust_rvertex vb = ust_rvertex_make(usti_map2_x(mp, b.x), usti_map2_y(mp, b.y), 0, line);
             ust_raster_line(&c->r, &va, &vb, &s);
         }
     }
@@ -176,8 +176,8 @@ static void draw_plane_grid(usti_canvas *c, const usti_map2 *mp, const ust_vec2 
         bool on = j == 0 || j == n - 1 || j % step == 0;
         for (i = 0; on && i + 1 < m; i++) {
             ust_vec2 a = p[(size_t)i * n + j], b = p[(size_t)(i + 1) * n + j];
-            ust_rvertex va = usti_sv(usti_map2_x(mp, a.x), usti_map2_y(mp, a.y), 0, line);
-            ust_rvertex vb = usti_sv(usti_map2_x(mp, b.x), usti_map2_y(mp, b.y), 0, line);
+            ust_rvertex va = ust_rvertex_make(usti_map2_x(mp, a.x), usti_map2_y(mp, a.y), 0, line);
+            ust_rvertex vb = ust_rvertex_make(usti_map2_x(mp, b.x), usti_map2_y(mp, b.y), 0, line);
             ust_raster_line(&c->r, &va, &vb, &s);
         }
     }
@@ -352,8 +352,8 @@ ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 di
         for (q = 0; q < nl; q++) {
             ust_vec2 p0 = foot[plane_loop(b->m, b->n, q)],
                      p1 = foot[plane_loop(b->m, b->n, (q + 1) % nl)];
-            ust_rvertex va = usti_sv(usti_map2_x(&mp, p0.x), usti_map2_y(&mp, p0.y), 0, fb);
-            ust_rvertex vb = usti_sv(usti_map2_x(&mp, p1.x), usti_map2_y(&mp, p1.y), 0, fb);
+            ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p0.x), usti_map2_y(&mp, p0.y), 0, fb);
+            ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, p1.x), usti_map2_y(&mp, p1.y), 0, fb);
             ust_raster_line(&c.r, &va, &vb, &s);
         }
     }
@@ -364,9 +364,9 @@ ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 di
         s.width = UST_R(2.0) * (ust_real)c.sc;
         for (i = 0; i < b->outline_count; i++) {
             ust_vec2 p = b->outline[i], q = b->outline[(i + 1) % b->outline_count];
-            ust_rvertex va = usti_sv(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0,
+            ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0,
                                      c.o.foreground);
-            ust_rvertex vb = usti_sv(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0,
+            ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0,
                                      c.o.foreground);
             ust_raster_line(&c.r, &va, &vb, &s);
         }
@@ -380,7 +380,7 @@ ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 di
             if (at >= nv) {
                 continue;
             }
-            pv = usti_sv(usti_map2_x(&mp, b->pos[at].x), usti_map2_y(&mp, b->pos[at].y), 0,
+            pv = ust_rvertex_make(usti_map2_x(&mp, b->pos[at].x), usti_map2_y(&mp, b->pos[at].y), 0,
                          start_c);
             ust_raster_point(&c.r, &pv, &s);
             lab[0] = '\0';
@@ -442,14 +442,14 @@ static void plot_seg(const plot *p, ust_real xa, ust_real ya, ust_real xb, ust_r
     ust_raster_set_clip(&p->c->r, (uint32_t)p->px0, (uint32_t)p->py0, (uint32_t)p->px1 + 1,
                         (uint32_t)p->py1 + 1);
     if (dash <= 0 || !(len > UST_R(0.0))) {
-        ust_rvertex a = usti_sv(ax, ay, 0, c), b = usti_sv(bx, by, 0, c);
+        ust_rvertex a = ust_rvertex_make(ax, ay, 0, c), b = ust_rvertex_make(bx, by, 0, c);
         ust_raster_line(&p->c->r, &a, &b, &s);
     } else {
         ust_real t0;
         for (t0 = 0; t0 < len; t0 += (ust_real)(2 * dash)) {
             ust_real t1 = usti_min(len, t0 + (ust_real)dash);
-            ust_rvertex a = usti_sv(ax + (bx - ax) * t0 / len, ay + (by - ay) * t0 / len, 0, c);
-            ust_rvertex b = usti_sv(ax + (bx - ax) * t1 / len, ay + (by - ay) * t1 / len, 0, c);
+            ust_rvertex a = ust_rvertex_make(ax + (bx - ax) * t0 / len, ay + (by - ay) * t0 / len, 0, c);
+            ust_rvertex b = ust_rvertex_make(ax + (bx - ax) * t1 / len, ay + (by - ay) * t1 / len, 0, c);
             ust_raster_line(&p->c->r, &a, &b, &s);
         }
     }
@@ -493,8 +493,8 @@ static int32_t flow_legend(usti_canvas *c, const lentry *e, int n, int32_t x0, i
                     e[k].kind == 1 ? UST_R(2.0) * (ust_real)c->sc : (ust_real)c->sc + UST_R(0.5);
                 for (q = 0; q < sw; q += 2 * seg) {
                     int32_t q1 = q + seg < sw ? q + seg : sw;
-                    a = usti_sv((ust_real)(x + q), (ust_real)(y + sw / 2), 0, e[k].c);
-                    b = usti_sv((ust_real)(x + q1), (ust_real)(y + sw / 2), 0, e[k].c);
+                    a = ust_rvertex_make((ust_real)(x + q), (ust_real)(y + sw / 2), 0, e[k].c);
+                    b = ust_rvertex_make((ust_real)(x + q1), (ust_real)(y + sw / 2), 0, e[k].c);
                     ust_raster_line(&c->r, &a, &b, &s);
                 }
             }
@@ -674,7 +674,7 @@ ust_status ust_scene_fld(const ust_fld_data *d, const ust_scene_opts *o, ust_ima
             if (d->zone != NULL && d->zone[i] < d->zone_count) {
                 col = d->zone_colours[d->zone[i]];
             }
-            v = usti_sv(plot_x(&p, d->minor[i]), plot_y(&p, d->major[i]), 0, col);
+            v = ust_rvertex_make(plot_x(&p, d->minor[i]), plot_y(&p, d->major[i]), 0, col);
             ust_raster_point(&c.r, &v, &s);
         }
         ust_raster_set_clip(&c.r, 0, 0, c.o.w, c.o.h);

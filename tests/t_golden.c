@@ -21,19 +21,6 @@ static ust_status canvas(ustt *t, ust_raster *r, uint32_t w, uint32_t h, ust_rgb
     return ust_raster_alloc(r, w, h, bg, true, &t->out);
 }
 
-static ust_rvertex sv(ust_real x, ust_real y, ust_real z, ust_rgb c)
-{
-    ust_rvertex v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    v.c = c;
-    v.s = UST_R(0.0);
-    v.shade = UST_R(1.0);
-    v.spec = UST_R(0.0);
-    return v;
-}
-
 /* The port's soft trigonometry (never libm: the pictures must be the same everywhere). */
 static ust_real gsin(ust_real x)
 {
@@ -203,9 +190,9 @@ static ust_status render_fill_rule(ustt *t, ust_image *img)
             ust_real x0 = (ust_real)(4 + 8 * i) + UST_R(0.5),
                      y0 = (ust_real)(4 + 8 * j) + UST_R(0.5);
             ust_real x1 = x0 + 8, y1 = y0 + 8;
-            ust_rvertex a = sv(x0, y0, 0, pal[(i + j) & 3]), b = sv(x1, y0, 0, pal[(i + j) & 3]);
-            ust_rvertex c = sv(x1, y1, 0, pal[(i + j + 1) & 3]),
-                        d = sv(x0, y1, 0, pal[(i + j + 1) & 3]);
+            ust_rvertex a = ust_rvertex_make(x0, y0, 0, pal[(i + j) & 3]), b = ust_rvertex_make(x1, y0, 0, pal[(i + j) & 3]);
+            ust_rvertex c = ust_rvertex_make(x1, y1, 0, pal[(i + j + 1) & 3]),
+                        d = ust_rvertex_make(x0, y1, 0, pal[(i + j + 1) & 3]);
             ust_rvertex t1[3], t2[3];
             if (((i + j) & 1) == 0) {
                 t1[0] = a, t1[1] = b, t1[2] = c;
@@ -224,9 +211,9 @@ static ust_status render_fill_rule(ustt *t, ust_image *img)
         ust_real a0 = UST_R(2.0) * UST_PI * (ust_real)k / 20,
                  a1 = UST_R(2.0) * UST_PI * (ust_real)(k + 1) / 20;
         ust_rvertex tri[3];
-        tri[0] = sv(UST_R(70.5), UST_R(70.5), 0, pal[k & 3]);
-        tri[1] = sv(UST_R(70.5) + 22 * gcos(a0), UST_R(70.5) + 22 * gsin(a0), 0, pal[k & 3]);
-        tri[2] = sv(UST_R(70.5) + 22 * gcos(a1), UST_R(70.5) + 22 * gsin(a1), 0, pal[k & 3]);
+        tri[0] = ust_rvertex_make(UST_R(70.5), UST_R(70.5), 0, pal[k & 3]);
+        tri[1] = ust_rvertex_make(UST_R(70.5) + 22 * gcos(a0), UST_R(70.5) + 22 * gsin(a0), 0, pal[k & 3]);
+        tri[2] = ust_rvertex_make(UST_R(70.5) + 22 * gcos(a1), UST_R(70.5) + 22 * gsin(a1), 0, pal[k & 3]);
         ust_raster_tri(&r, tri, &s);
     }
     *img = r.img;
@@ -245,15 +232,15 @@ static ust_status render_depth(ustt *t, ust_image *img)
     ust_raster_style_default(&s);
     s.flags |= UST_RS_FLAT;
     /* Three mutually intersecting triangles: each is in front of another somewhere. */
-    a[0] = sv(10, 20, UST_R(0.2), rgb(220, 60, 60));
-    a[1] = sv(118, 40, UST_R(0.8), rgb(220, 60, 60));
-    a[2] = sv(30, 110, UST_R(0.5), rgb(220, 60, 60));
-    b[0] = sv(110, 15, UST_R(0.3), rgb(60, 180, 60));
-    b[1] = sv(100, 118, UST_R(0.9), rgb(60, 180, 60));
-    b[2] = sv(12, 70, UST_R(0.1), rgb(60, 180, 60));
-    c[0] = sv(60, 5, UST_R(0.9), rgb(60, 90, 220));
-    c[1] = sv(120, 100, UST_R(0.15), rgb(60, 90, 220));
-    c[2] = sv(5, 90, UST_R(0.45), rgb(60, 90, 220));
+    a[0] = ust_rvertex_make(10, 20, UST_R(0.2), rgb(220, 60, 60));
+    a[1] = ust_rvertex_make(118, 40, UST_R(0.8), rgb(220, 60, 60));
+    a[2] = ust_rvertex_make(30, 110, UST_R(0.5), rgb(220, 60, 60));
+    b[0] = ust_rvertex_make(110, 15, UST_R(0.3), rgb(60, 180, 60));
+    b[1] = ust_rvertex_make(100, 118, UST_R(0.9), rgb(60, 180, 60));
+    b[2] = ust_rvertex_make(12, 70, UST_R(0.1), rgb(60, 180, 60));
+    c[0] = ust_rvertex_make(60, 5, UST_R(0.9), rgb(60, 90, 220));
+    c[1] = ust_rvertex_make(120, 100, UST_R(0.15), rgb(60, 90, 220));
+    c[2] = ust_rvertex_make(5, 90, UST_R(0.45), rgb(60, 90, 220));
     ust_raster_tri(&r, a, &s);
     ust_raster_tri(&r, b, &s);
     ust_raster_tri(&r, c, &s);
@@ -273,35 +260,35 @@ static ust_status render_clip_border(ustt *t, ust_image *img)
     }
     ust_raster_style_overlay(&s);
     /* Far beyond the guard band: clipped to it first, then to the image. */
-    tri[0] = sv(UST_R(-1.0e6), UST_R(-1.0e6), 0, rgb(200, 220, 255));
-    tri[1] = sv(UST_R(3.0e6), 50, 0, rgb(200, 220, 255));
-    tri[2] = sv(20, UST_R(4.0e6), 0, rgb(150, 170, 230));
+    tri[0] = ust_rvertex_make(UST_R(-1.0e6), UST_R(-1.0e6), 0, rgb(200, 220, 255));
+    tri[1] = ust_rvertex_make(UST_R(3.0e6), 50, 0, rgb(200, 220, 255));
+    tri[2] = ust_rvertex_make(20, UST_R(4.0e6), 0, rgb(150, 170, 230));
     ust_raster_tri(&r, tri, &s);
     /* One triangle across each border, Gouraud. */
-    tri[0] = sv(-20, 10, 0, rgb(255, 0, 0));
-    tri[1] = sv(30, 30, 0, rgb(0, 255, 0));
-    tri[2] = sv(-5, 70, 0, rgb(0, 0, 255));
+    tri[0] = ust_rvertex_make(-20, 10, 0, rgb(255, 0, 0));
+    tri[1] = ust_rvertex_make(30, 30, 0, rgb(0, 255, 0));
+    tri[2] = ust_rvertex_make(-5, 70, 0, rgb(0, 0, 255));
     ust_raster_tri(&r, tri, &s);
-    tri[0] = sv(100, -30, 0, rgb(255, 128, 0));
-    tri[1] = sv(150, 20, 0, rgb(0, 128, 255));
-    tri[2] = sv(90, 30, 0, rgb(128, 0, 255));
+    tri[0] = ust_rvertex_make(100, -30, 0, rgb(255, 128, 0));
+    tri[1] = ust_rvertex_make(150, 20, 0, rgb(0, 128, 255));
+    tri[2] = ust_rvertex_make(90, 30, 0, rgb(128, 0, 255));
     ust_raster_tri(&r, tri, &s);
-    tri[0] = sv(60, 80, 0, rgb(20, 20, 20));
-    tri[1] = sv(80, 120, 0, rgb(200, 200, 200));
-    tri[2] = sv(40, 130, 0, rgb(120, 60, 0));
+    tri[0] = ust_rvertex_make(60, 80, 0, rgb(20, 20, 20));
+    tri[1] = ust_rvertex_make(80, 120, 0, rgb(200, 200, 200));
+    tri[2] = ust_rvertex_make(40, 130, 0, rgb(120, 60, 0));
     ust_raster_tri(&r, tri, &s);
     /* Lines and a thick line leaving the image; a disc on the corner. */
     for (k = 0; k < 6; k++) {
-        a = sv(64, 48, 0, rgb(0, 0, 0));
-        b = sv((ust_real)(-40 + 40 * k), k % 2 == 0 ? -1000 : 1000, 0, rgb(0, 0, 0));
+        a = ust_rvertex_make(64, 48, 0, rgb(0, 0, 0));
+        b = ust_rvertex_make((ust_real)(-40 + 40 * k), k % 2 == 0 ? -1000 : 1000, 0, rgb(0, 0, 0));
         ust_raster_line(&r, &a, &b, &s);
     }
     s.width = UST_R(4.0);
-    a = sv(-10, 90, 0, rgb(0, 120, 0));
-    b = sv(140, 60, 0, rgb(0, 120, 0));
+    a = ust_rvertex_make(-10, 90, 0, rgb(0, 120, 0));
+    b = ust_rvertex_make(140, 60, 0, rgb(0, 120, 0));
     ust_raster_line(&r, &a, &b, &s);
     s.width = UST_R(30.0);
-    a = sv(127, 95, 0, rgb(160, 0, 120));
+    a = ust_rvertex_make(127, 95, 0, rgb(160, 0, 120));
     ust_raster_point(&r, &a, &s);
     *img = r.img;
     return UST_OK;
@@ -386,9 +373,9 @@ static ust_status render_gouraud(ustt *t, ust_image *img)
         return st;
     }
     ust_raster_style_default(&s);
-    tri[0] = sv(6, 88, UST_R(0.5), rgb(255, 0, 0));
-    tri[1] = sv(58, 8, UST_R(0.5), rgb(0, 255, 0));
-    tri[2] = sv(62, 90, UST_R(0.5), rgb(0, 0, 255));
+    tri[0] = ust_rvertex_make(6, 88, UST_R(0.5), rgb(255, 0, 0));
+    tri[1] = ust_rvertex_make(58, 8, UST_R(0.5), rgb(0, 255, 0));
+    tri[2] = ust_rvertex_make(62, 90, UST_R(0.5), rgb(0, 0, 255));
     ust_raster_tri(&r, tri, &s);
     st = sphere(t, (ust_vec3){0, 0, 0}, 1, 17, 25, &pos, &nrm);
     if (st != UST_OK) {
@@ -447,14 +434,14 @@ static ust_status render_lines(ustt *t, ust_image *img)
     }
     ust_raster_style_default(&s);
     /* A surface triangle tilted in depth, then lines through it: depth-tested. */
-    tri[0] = sv(64, 64, UST_R(0.2), rgb(190, 210, 240));
-    tri[1] = sv(127, 64, UST_R(0.8), rgb(190, 210, 240));
-    tri[2] = sv(96, 127, UST_R(0.5), rgb(150, 170, 220));
+    tri[0] = ust_rvertex_make(64, 64, UST_R(0.2), rgb(190, 210, 240));
+    tri[1] = ust_rvertex_make(127, 64, UST_R(0.8), rgb(190, 210, 240));
+    tri[2] = ust_rvertex_make(96, 127, UST_R(0.5), rgb(150, 170, 220));
     ust_raster_tri(&r, tri, &s);
     for (k = 0; k < 24; k++) {
         ust_real ang = UST_R(2.0) * UST_PI * (ust_real)k / 24;
-        a = sv(UST_R(64.3), UST_R(64.6), UST_R(0.5), k % 3 == 0 ? rgb(200, 0, 0) : BLACK);
-        b = sv(UST_R(64.3) + 60 * gcos(ang), UST_R(64.6) + 60 * gsin(ang), UST_R(0.5), BLACK);
+        a = ust_rvertex_make(UST_R(64.3), UST_R(64.6), UST_R(0.5), k % 3 == 0 ? rgb(200, 0, 0) : BLACK);
+        b = ust_rvertex_make(UST_R(64.3) + 60 * gcos(ang), UST_R(64.6) + 60 * gsin(ang), UST_R(0.5), BLACK);
         ust_raster_line(&r, &a, &b, &s);
     }
     /* A closed polygon at half alpha: each vertex drawn exactly once. */
@@ -464,24 +451,24 @@ static ust_status render_lines(ustt *t, ust_image *img)
         h.alpha = 128;
         h.flags = 0;
         for (k = 0; k < 5; k++) {
-            a = sv(px[k] + UST_R(0.5), py[k] + UST_R(0.5), 0, rgb(0, 0, 200));
-            b = sv(px[(k + 1) % 5] + UST_R(0.5), py[(k + 1) % 5] + UST_R(0.5), 0, rgb(0, 0, 200));
+            a = ust_rvertex_make(px[k] + UST_R(0.5), py[k] + UST_R(0.5), 0, rgb(0, 0, 200));
+            b = ust_rvertex_make(px[(k + 1) % 5] + UST_R(0.5), py[(k + 1) % 5] + UST_R(0.5), 0, rgb(0, 0, 200));
             ust_raster_line(&r, &a, &b, &h);
         }
     }
     /* Thick lines with square caps, and points of several sizes. */
     s.flags = 0;
     s.width = UST_R(3.0);
-    a = sv(10, 110, 0, rgb(0, 140, 0));
-    b = sv(50, 80, 0, rgb(0, 140, 0));
+    a = ust_rvertex_make(10, 110, 0, rgb(0, 140, 0));
+    b = ust_rvertex_make(50, 80, 0, rgb(0, 140, 0));
     ust_raster_line(&r, &a, &b, &s);
     s.width = UST_R(6.0);
-    a = sv(10, 120, 0, rgb(140, 0, 140));
-    b = sv(55, 122, 0, rgb(140, 0, 140));
+    a = ust_rvertex_make(10, 120, 0, rgb(140, 0, 140));
+    b = ust_rvertex_make(55, 122, 0, rgb(140, 0, 140));
     ust_raster_line(&r, &a, &b, &s);
     for (k = 0; k < 6; k++) {
         s.width = (ust_real)(1 + 2 * k);
-        a = sv((ust_real)(70 + 10 * k), 10, 0, rgb(200, 100, 0));
+        a = ust_rvertex_make((ust_real)(70 + 10 * k), 10, 0, rgb(200, 100, 0));
         ust_raster_point(&r, &a, &s);
     }
     *img = r.img;

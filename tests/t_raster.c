@@ -7,19 +7,6 @@
 
 static const ust_rgb WHITE = {255, 255, 255}, BLACK = {0, 0, 0};
 
-static ust_rvertex sv(ust_real x, ust_real y, ust_real z, ust_rgb c)
-{
-    ust_rvertex v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    v.c = c;
-    v.s = UST_R(0.0);
-    v.shade = UST_R(1.0);
-    v.spec = UST_R(0.0);
-    return v;
-}
-
 static ust_vec3 v3(double x, double y, double z)
 {
     ust_vec3 v;
@@ -107,9 +94,9 @@ void test_raster_fill_rule_fan(ustt *t)
         for (k = 0; k < n; k++) {
             ust_rvertex v[3];
             int k1 = (k + 1) % n;
-            v[0] = sv((ust_real)ctr[0] / 256, (ust_real)ctr[1] / 256, 0, WHITE);
-            v[1] = sv((ust_real)rim[k][0] / 256, (ust_real)rim[k][1] / 256, 0, WHITE);
-            v[2] = sv((ust_real)rim[k1][0] / 256, (ust_real)rim[k1][1] / 256, 0, WHITE);
+            v[0] = ust_rvertex_make((ust_real)ctr[0] / 256, (ust_real)ctr[1] / 256, 0, WHITE);
+            v[1] = ust_rvertex_make((ust_real)rim[k][0] / 256, (ust_real)rim[k][1] / 256, 0, WHITE);
+            v[2] = ust_rvertex_make((ust_real)rim[k1][0] / 256, (ust_real)rim[k1][1] / 256, 0, WHITE);
             add_coverage(&r, v, count);
         }
         for (j = 0; j < 64; j++) {
@@ -153,8 +140,8 @@ void test_raster_fill_rule_lattice(ustt *t)
         for (j = 0; j < 4; j++) {
             ust_real x0 = (ust_real)(4 + 8 * i) + UST_R(0.5),
                      y0 = (ust_real)(4 + 8 * j) + UST_R(0.5);
-            ust_rvertex a = sv(x0, y0, 0, WHITE), b = sv(x0 + 8, y0, 0, WHITE);
-            ust_rvertex c = sv(x0 + 8, y0 + 8, 0, WHITE), d = sv(x0, y0 + 8, 0, WHITE);
+            ust_rvertex a = ust_rvertex_make(x0, y0, 0, WHITE), b = ust_rvertex_make(x0 + 8, y0, 0, WHITE);
+            ust_rvertex c = ust_rvertex_make(x0 + 8, y0 + 8, 0, WHITE), d = ust_rvertex_make(x0, y0 + 8, 0, WHITE);
             ust_rvertex t1[3], t2[3];
             if (((i + j) & 1) == 0) {
                 t1[0] = a, t1[1] = b, t1[2] = c;
@@ -183,12 +170,12 @@ void test_raster_fill_rule_lattice(ustt *t)
     memset(count, 0, 48 * 48);
     {
         ust_rvertex up[3], lo[3];
-        up[0] = sv(UST_R(2.5), UST_R(20.5), 0, WHITE);
-        up[1] = sv(UST_R(40.5), UST_R(20.5), 0, WHITE);
-        up[2] = sv(UST_R(21.5), UST_R(5.0), 0, WHITE);
-        lo[0] = sv(UST_R(2.5), UST_R(20.5), 0, WHITE);
-        lo[1] = sv(UST_R(40.5), UST_R(20.5), 0, WHITE);
-        lo[2] = sv(UST_R(21.5), UST_R(36.0), 0, WHITE);
+        up[0] = ust_rvertex_make(UST_R(2.5), UST_R(20.5), 0, WHITE);
+        up[1] = ust_rvertex_make(UST_R(40.5), UST_R(20.5), 0, WHITE);
+        up[2] = ust_rvertex_make(UST_R(21.5), UST_R(5.0), 0, WHITE);
+        lo[0] = ust_rvertex_make(UST_R(2.5), UST_R(20.5), 0, WHITE);
+        lo[1] = ust_rvertex_make(UST_R(40.5), UST_R(20.5), 0, WHITE);
+        lo[2] = ust_rvertex_make(UST_R(21.5), UST_R(36.0), 0, WHITE);
         add_coverage(&r, up, count);
         CHECK(count[20 * 48 + 21] == 0);
         add_coverage(&r, lo, count);
@@ -262,12 +249,12 @@ void test_raster_depth_order(ustt *t)
     CHECK_OK(ust_raster_alloc(&a, 32, 32, WHITE, true, &t->out));
     CHECK_OK(ust_raster_alloc(&b, 32, 32, WHITE, true, &t->out));
     ust_raster_style_default(&s);
-    near_t[0] = sv(0, 0, UST_R(0.25), red);
-    near_t[1] = sv(32, 0, UST_R(0.25), red);
-    near_t[2] = sv(0, 32, UST_R(0.25), red);
-    far_t[0] = sv(2, 2, UST_R(0.75), blue);
-    far_t[1] = sv(32, 32, UST_R(0.75), blue);
-    far_t[2] = sv(2, 32, UST_R(0.75), blue);
+    near_t[0] = ust_rvertex_make(0, 0, UST_R(0.25), red);
+    near_t[1] = ust_rvertex_make(32, 0, UST_R(0.25), red);
+    near_t[2] = ust_rvertex_make(0, 32, UST_R(0.25), red);
+    far_t[0] = ust_rvertex_make(2, 2, UST_R(0.75), blue);
+    far_t[1] = ust_rvertex_make(32, 32, UST_R(0.75), blue);
+    far_t[2] = ust_rvertex_make(2, 32, UST_R(0.75), blue);
     ust_raster_tri(&a, near_t, &s);
     ust_raster_tri(&a, far_t, &s);
     ust_raster_tri(&b, far_t, &s);
@@ -294,9 +281,9 @@ void test_raster_cull(ustt *t)
     CHECK_OK(ust_raster_alloc(&r, 16, 16, BLACK, false, &t->out));
     ust_raster_style_overlay(&s);
     /* Counter-clockwise as seen on the y-down screen: (0,0) -> (0,16) -> (16,0). */
-    ccw[0] = sv(0, 0, 0, WHITE);
-    ccw[1] = sv(0, 16, 0, WHITE);
-    ccw[2] = sv(16, 0, 0, WHITE);
+    ccw[0] = ust_rvertex_make(0, 0, 0, WHITE);
+    ccw[1] = ust_rvertex_make(0, 16, 0, WHITE);
+    ccw[2] = ust_rvertex_make(16, 0, 0, WHITE);
     cw[0] = ccw[0];
     cw[1] = ccw[2];
     cw[2] = ccw[1];
@@ -324,9 +311,9 @@ void test_raster_guard_band(ustt *t)
     count = (uint8_t *)ust_arena_calloc(&t->out, 40 * 30, 1);
     CHECK(count != NULL);
     /* A triangle a million pixels wide covers the whole image once. */
-    v[0] = sv(UST_R(-1.0e6), UST_R(-1.0e6), 0, WHITE);
-    v[1] = sv(UST_R(2.0e6), UST_R(-1.0e6), 0, WHITE);
-    v[2] = sv(UST_R(-1.0e6), UST_R(2.0e6), 0, WHITE);
+    v[0] = ust_rvertex_make(UST_R(-1.0e6), UST_R(-1.0e6), 0, WHITE);
+    v[1] = ust_rvertex_make(UST_R(2.0e6), UST_R(-1.0e6), 0, WHITE);
+    v[2] = ust_rvertex_make(UST_R(-1.0e6), UST_R(2.0e6), 0, WHITE);
     add_coverage(&r, v, count);
     for (k = 0; k < 40 * 30; k++) {
         CHECK(count[k] == 1);
@@ -337,14 +324,14 @@ void test_raster_guard_band(ustt *t)
     r.px_written = 0;
     v[1].x = (ust_real)ust_port_log(-1.0); /* NaN */
     ust_raster_tri(&r, v, &s);
-    v[1] = sv(-(ust_real)ust_port_log(0.0), 0, 0, WHITE); /* +infinity */
+    v[1] = ust_rvertex_make(-(ust_real)ust_port_log(0.0), 0, 0, WHITE); /* +infinity */
     ust_raster_tri(&r, v, &s);
     ust_raster_line(&r, &v[0], &v[1], &s);
     ust_raster_point(&r, &v[1], &s);
     CHECK(r.px_written == 0);
     /* The scissor limits everything. */
     ust_raster_set_clip(&r, 10, 5, 20, 15);
-    v[1] = sv(UST_R(2.0e6), UST_R(-1.0e6), 0, WHITE);
+    v[1] = ust_rvertex_make(UST_R(2.0e6), UST_R(-1.0e6), 0, WHITE);
     ust_raster_tri(&r, v, &s);
     CHECK(r.px_written == 100);
     CHECK(same(px(&r, 10, 5), WHITE) && same(px(&r, 9, 5), BLACK) && same(px(&r, 20, 14), BLACK));
@@ -420,8 +407,8 @@ void test_raster_lines(ustt *t)
     CHECK_OK(ust_raster_alloc(&r, 24, 24, BLACK, false, &t->out));
     ust_raster_style_overlay(&s);
     /* From the first pixel centre (inclusive) to the last (exclusive). */
-    a = sv(UST_R(0.5), UST_R(0.5), 0, WHITE);
-    b = sv(UST_R(10.5), UST_R(0.5), 0, WHITE);
+    a = ust_rvertex_make(UST_R(0.5), UST_R(0.5), 0, WHITE);
+    b = ust_rvertex_make(UST_R(10.5), UST_R(0.5), 0, WHITE);
     ust_raster_line(&r, &a, &b, &s);
     CHECK(r.px_written == 10);
     for (k = 0; k < 12; k++) {
@@ -434,8 +421,8 @@ void test_raster_lines(ustt *t)
     /* A diagonal: one pixel per column. */
     ust_raster_clear(&r, BLACK);
     r.px_written = 0;
-    a = sv(UST_R(2.5), UST_R(3.5), 0, WHITE);
-    b = sv(UST_R(10.5), UST_R(11.5), 0, WHITE);
+    a = ust_rvertex_make(UST_R(2.5), UST_R(3.5), 0, WHITE);
+    b = ust_rvertex_make(UST_R(10.5), UST_R(11.5), 0, WHITE);
     ust_raster_line(&r, &a, &b, &s);
     CHECK(r.px_written == 8);
     for (k = 0; k < 8; k++) {
@@ -450,8 +437,8 @@ void test_raster_lines(ustt *t)
         size_t i;
         uint8_t single = (uint8_t)((255u * 128u + 127u) / 255u);
         for (k = 0; k < 4; k++) {
-            a = sv(cx[k] + UST_R(0.5), cy[k] + UST_R(0.5), 0, WHITE);
-            b = sv(cx[(k + 1) % 4] + UST_R(0.5), cy[(k + 1) % 4] + UST_R(0.5), 0, WHITE);
+            a = ust_rvertex_make(cx[k] + UST_R(0.5), cy[k] + UST_R(0.5), 0, WHITE);
+            b = ust_rvertex_make(cx[(k + 1) % 4] + UST_R(0.5), cy[(k + 1) % 4] + UST_R(0.5), 0, WHITE);
             ust_raster_line(&r, &a, &b, &s);
         }
         CHECK(r.px_written == 4 * 16);
@@ -467,8 +454,8 @@ void test_raster_lines(ustt *t)
     ust_raster_line(&r, &a, &a, &s);
     CHECK(r.px_written == 0);
     s.width = UST_R(4.0);
-    a = sv(6, 12, 0, WHITE);
-    b = sv(18, 12, 0, WHITE);
+    a = ust_rvertex_make(6, 12, 0, WHITE);
+    b = ust_rvertex_make(18, 12, 0, WHITE);
     ust_raster_line(&r, &a, &b, &s);
     /* Covers x in [4, 20), y in [10, 14): 16 x 4 pixels. */
     CHECK(r.px_written == 64);
@@ -483,13 +470,13 @@ void test_raster_points(ustt *t)
     int64_t i, j, want = 0;
     CHECK_OK(ust_raster_alloc(&r, 24, 24, BLACK, true, &t->out));
     ust_raster_style_default(&s);
-    p = sv(UST_R(5.7), UST_R(6.2), UST_R(0.5), WHITE);
+    p = ust_rvertex_make(UST_R(5.7), UST_R(6.2), UST_R(0.5), WHITE);
     ust_raster_point(&r, &p, &s);
     CHECK(r.px_written == 1 && same(px(&r, 5, 6), WHITE));
     /* A disc of diameter 7 centred at (12.3, 11.8): centres within 3.5 pixels. */
     r.px_written = 0;
     s.width = UST_R(7.0);
-    p = sv(UST_R(12.3), UST_R(11.8), UST_R(0.5), WHITE);
+    p = ust_rvertex_make(UST_R(12.3), UST_R(11.8), UST_R(0.5), WHITE);
     ust_raster_point(&r, &p, &s);
     for (j = 0; j < 24; j++) {
         for (i = 0; i < 24; i++) {
@@ -621,9 +608,9 @@ void test_raster_gouraud_values(ustt *t)
     ust_rgb c;
     CHECK_OK(ust_raster_alloc(&r, 40, 40, BLACK, true, &t->out));
     ust_raster_style_default(&s);
-    v[0] = sv(UST_R(2.5), UST_R(2.5), UST_R(0.1), ust_rgb_from_real(255, 0, 0));
-    v[1] = sv(UST_R(32.5), UST_R(2.5), UST_R(0.1), ust_rgb_from_real(0, 255, 0));
-    v[2] = sv(UST_R(2.5), UST_R(32.5), UST_R(0.1), ust_rgb_from_real(0, 0, 255));
+    v[0] = ust_rvertex_make(UST_R(2.5), UST_R(2.5), UST_R(0.1), ust_rgb_from_real(255, 0, 0));
+    v[1] = ust_rvertex_make(UST_R(32.5), UST_R(2.5), UST_R(0.1), ust_rgb_from_real(0, 255, 0));
+    v[2] = ust_rvertex_make(UST_R(2.5), UST_R(32.5), UST_R(0.1), ust_rgb_from_real(0, 0, 255));
     ust_raster_tri(&r, v, &s);
     c = px(&r, 2, 2);
     CHECK(c.r == 255 && c.g == 0 && c.b == 0); /* top-left vertex: on the top edge */
