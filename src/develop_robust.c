@@ -650,6 +650,16 @@ static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
         return r;
     }
     x = (a * a - b * b + e * e) / (2 * e);
+    /* Lengths that violate the triangle inequality (rounding, or a base edge that is
+     * nearly a point, such as two copies of a pole: then x is huge) would put r far away,
+     * and through the coarse levels' reference data that once made the dome's energy NaN.
+     * The nearest valid triangle is the flat one with r on the line through p and q,
+     * still at distance a from p. */
+    if (x > a) {
+        x = a;
+    } else if (x < -a) {
+        x = -a;
+    }
     h = a * a - x * x;
     h = h > 0 ? usti_sqrt(h) : 0;
     ex /= e;
@@ -1094,6 +1104,20 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                     R[R_LD] = (float)dg;
                     R[R_ALO] = (float)lo;
                     R[R_AUP] = (float)up;
+                }
+                /* two copies of one welded vertex (a pole) are one point: their edge has no
+                 * length, whatever the developments around it gave */
+                if (c->w != 0) {
+                    size_t ra = rep_of(c, C, V);
+                    if (I + 1 < C->m && rep_of(c, C, V + C->n) == ra) {
+                        R[R_LI] = 0;
+                    }
+                    if (J + 1 < C->n && rep_of(c, C, V + 1) == ra) {
+                        R[R_LJ] = 0;
+                    }
+                    if (I + 1 < C->m && J + 1 < C->n && rep_of(c, C, V + C->n + 1) == ra) {
+                        R[R_LD] = 0;
+                    }
                 }
             }
         }
