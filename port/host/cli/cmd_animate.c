@@ -7,8 +7,10 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "cli_anim.h"
 #include "cli_blank.h"
 #include "cli_image.h"
+#include "cli_outset.h"
 #include "cli_render.h"
 
 /* Most frames: a sequence longer than this is a typing error (it would take hours). */
@@ -24,8 +26,8 @@ static void usage(FILE *f)
             "(w = 1) as the hyperpatch's isoparametric surfaces, the punch descending with w,\n"
             "at w = (k / (N - 1))^2 for frame k (the quadratic schedule of thesis 7.5.3), as\n"
             "DIR/frame_0000.png ... and the animated GIF DIR/forming.gif. DIR is created if\n"
-            "it does not exist. Each file is written atomically; a run that fails removes the\n"
-            "frames it wrote and leaves no GIF.\n\n"
+            "it does not exist. All files are written together at the end (as NAME.tmp,\n"
+            "then renamed): a run that fails or is interrupted leaves the folder as it was.\n\n"
             "  --frames N          number of frames, 2 or more (required)\n"
             "  --out DIR           the output folder (required)\n"
             "  --gif-only          only DIR/forming.gif\n"
@@ -67,11 +69,36 @@ static int frame_path(char *buf, size_t cap, const char *dir, int digits, long k
     return n > 0 && (size_t)n < cap ? 0 : -1;
 }
 
+/* Where the PNG frames go: staged into the run's output set. */
+typedef struct frame_ctx {
+    cli_env *env;
+    cli_outset *set;
+    const char *dir;
+    int digits;
+} frame_ctx;
+
+static int write_frame(void *ctx, long k, const ust_image *img)
+{
+    frame_ctx *c = (frame_ctx *)ctx;
+    char fpath[4096];
+    cli_file f;
+    ust_status st;
+    (void)frame_path(fpath, sizeof fpath, c->dir, c->digits, k);
+    cli_file_open(&f, fpath);
+    st = ust_png_write(img, cli_file_write, &f);
+    if (st != UST_OK) {
+        cli_file_abort(&f);
+        cli_error("%s: cannot encode the image: %s", fpath, ust_status_str(st));
+        return CLI_FAIL;
+    }
+    return cli_outset_add(c->set, &f);
+}
+
 int cli_cmd_animate(cli_env *env, int argc, char **argv)
 {
     cli_view_opts vo;
     const char *path = NULL, *dir = NULL;
-    long frames = 0, delay = 5, hold = 100, k, written = 0;
+    long frames = 0, delay = 5, hold = 100, k;
     int gif_only = 0, frames_only = 0, dither = 0, i, r, digits = 4, rc = CLI_OK, made = 0;
     cli_part part;
     ust_grid g;
@@ -80,12 +107,12 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
     cli_forming fm;
     ust_diag d;
     ust_status st;
-    ust_gif gif;
     cli_file gf;
     char fpath[4096], gpath[4096];
-    ust_rgb palette[256];
     uint64_t t0 = ust_port_ticks();
-    long step;
+    cli_outset set;
+    cli_anim_opts ao;
+    frame_ctx fctx;
     cli_view_opts_default(&vo);
     for (i = 1; i < argc; i++) {
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
@@ -179,99 +206,37 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
         return CLI_FAIL;
     }
     cli_view_scene_opts(&vo, &g, &so);
+    /* All or nothing: every frame and the GIF go to NAME.tmp and are renamed together at
+     * the end, so a failed or interrupted run leaves the folder as it was. */
+    cli_outset_init(&set);
+    fctx.env = env;
+    fctx.set = &set;
+    fctx.dir = dir;
+    fctx.digits = digits;
+    cli_anim_opts_default(&ao);
+    ao.frames = frames;
+    ao.delay = delay;
+    ao.hold = hold;
+    ao.dither = dither;
+    ao.frame = gif_only ? NULL : write_frame;
+    ao.ctx = &fctx;
     cli_file_open(&gf, gpath);
-    if (!frames_only) {
-        /* One palette for the whole animation, by median cut over the first, middle and
-         * last frames: the fixed 6x6x6 cube turns the die's brown and the holders'
-         * blue-grey into other colours. */
-        ust_arena_mark mo = ust_arena_save(&env->out);
-        ust_image sample[3];
-        ust_gif_opts go;
-        long pick[3];
-        int s;
-        pick[0] = 0;
-        pick[1] = frames / 2;
-        pick[2] = frames - 1;
-        for (s = 0; s < 3; s++) {
-            ust_diag_clear(&d);
-            st = cli_forming_frame(&fm, ust_forming_w((uint32_t)pick[s], (uint32_t)frames),
-                                   &vo.dims, &so, &sample[s], &env->out, &env->scratch, &d);
-            if (st != UST_OK) {
-                return cli_view_fail(path, "forming", st, &d);
-            }
-        }
-        st = ust_gif_palette_build(sample, 3, palette, &env->scratch);
-        ust_arena_restore(&env->out, mo);
-        if (st != UST_OK) {
-            cli_error("%s: cannot build the GIF palette: %s", gpath, ust_status_str(st));
-            return CLI_FAIL;
-        }
-        ust_gif_opts_default(&go);
-        go.dither = dither != 0;
-        go.palette = palette;
-        st = ust_gif_begin(&gif, (uint32_t)vo.w, (uint32_t)vo.h, &go, cli_file_write, &gf,
-                           &env->out);
-        if (st != UST_OK) {
-            cli_file_abort(&gf);
-            cli_error("%s: cannot start the GIF: %s", gpath, ust_status_str(st));
-            return CLI_FAIL;
-        }
-    }
-    step = frames / 10 > 1 ? frames / 10 : 1;
-    for (k = 0; k < frames; k++) {
-        ust_arena_mark mo = ust_arena_save(&env->out);
-        ust_real w = ust_forming_w((uint32_t)k, (uint32_t)frames);
-        ust_image img;
-        if (k % step == 0 || k == frames - 1) {
-            cli_progress(env, "animate: frame %ld/%ld, w = %.4f (%s start)", k + 1, frames,
-                         (double)w, cli_start_name(vo.start));
-        }
-        ust_diag_clear(&d);
-        st = cli_forming_frame(&fm, w, &vo.dims, &so, &img, &env->out, &env->scratch, &d);
-        if (st != UST_OK) {
-            rc = cli_view_fail(path, "forming", st, &d);
-            break;
-        }
-        if (!gif_only) {
-            (void)frame_path(fpath, sizeof fpath, dir, digits, k);
-            if (cli_image_write(env, &img, fpath) != 0) {
-                rc = CLI_FAIL;
-                break;
-            }
-            written = k + 1;
-        }
-        if (!frames_only) {
-            st = ust_gif_frame(&gif, &img, (uint16_t)(k == frames - 1 ? hold : delay));
-            if (st != UST_OK) {
-                cli_error("%s: cannot encode frame %ld: %s", gpath, k, ust_status_str(st));
-                rc = CLI_FAIL;
-                break;
-            }
-        }
-        ust_arena_restore(&env->out, mo);
-    }
+    rc = cli_anim_run(env, path, &fm, &vo.dims, &so, &ao, frames_only ? NULL : &gf);
     if (rc == CLI_OK && !frames_only) {
-        st = ust_gif_end(&gif);
-        if (st != UST_OK) {
-            cli_error("%s: cannot finish the GIF: %s", gpath, ust_status_str(st));
-            rc = CLI_FAIL;
-        } else {
-            size_t bytes = gf.len;
-            rc = cli_file_commit(&gf);
-            if (rc == CLI_OK) {
-                cli_progress(env, "animate: %s, %zu KiB", gpath, (bytes + 1023) / 1024);
-            }
+        size_t bytes = gf.len;
+        rc = cli_outset_add(&set, &gf);
+        if (rc == CLI_OK) {
+            cli_progress(env, "animate: %s, %zu KiB", gpath, (bytes + 1023) / 1024);
         }
     } else {
         cli_file_abort(&gf);
     }
+    if (rc == CLI_OK) {
+        rc = cli_outset_commit(&set);
+    } else {
+        cli_outset_abort(&set);
+    }
     if (rc != CLI_OK) {
-        /* All or nothing: the frames of a failed run are not left behind. */
-        for (k = 0; k < written; k++) {
-            if (frame_path(fpath, sizeof fpath, dir, digits, k) == 0) {
-                (void)remove(fpath);
-            }
-        }
         if (made) {
             (void)rmdir(dir); /* the folder this run made, now empty */
         }
