@@ -3,6 +3,7 @@
  */
 #include <string.h>
 #include "cli.h"
+#include "cli_info.h"
 
 static const char *const usage =
     "usage: unstamp info [--json] [-o FILE] FILE.igs\n"
@@ -320,6 +321,11 @@ static void print_text(cli_env *env, cli_file *f, const char *path, const ust_ig
             cli_file_printf(f, ": %s\n", d->msg);
         }
     }
+}
+
+void cli_info_json(cli_env *env, cli_file *f, const char *path, const ust_iges *doc)
+{
+    print_json(env, f, path, doc, ust_iges_surface_largest(doc));
 }
 
 int cli_cmd_info(cli_env *env, int argc, char **argv)

@@ -1,52 +1,91 @@
 /* unstamp report: the whole assessment of a part, written into one folder.
  * SPDX-License-Identifier: MIT
  * Stages: read, tessellate, develop, strain, visibility, pictures, files. Every output is
- * written atomically (cli_file / cli_image_write); a failing stage is named on stderr.
+ * staged as NAME.tmp in an output set (cli_outset.h) and all are renamed together at the
+ * end, so a run that fails (the error names the stage) or is interrupted leaves the
+ * folder as it was. The pictures are drawn by the code of `unstamp render` and `unstamp
+ * animate` (cli_scene.h, cli_anim.h), so they are the same images those commands make.
  */
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include "cli.h"
+#include "cli_anim.h"
 #include "cli_develop.h"
-#include "cli_image.h"
+#include "cli_info.h"
+#include "cli_outset.h"
+#include "cli_render.h"
 #include "cli_strain.h"
 #include "cli_visibility.h"
 
-static const char usage[] =
-    "usage: unstamp report FILE.igs --out DIR [options]\n"
-    "\n"
-    "The whole assessment of a part: reads the IGES file, tessellates the chosen surface,\n"
-    "develops the blank, computes strains and the formability verdict, tests visibility,\n"
-    "and writes into DIR: report.txt, report.json, report.html, pictures (PNG, GIF), the\n"
-    "blank as DXF, SVG and IGES, strain fields as VTK, vertex and triangle CSVs.\n"
-    "\n"
-    "options:\n"
-    "  --out DIR          output folder (created if missing; required)\n"
-    "  --surface DE       surface by directory-entry number (default: largest 128)\n"
-    "  --grid MxN         tessellation grid (default 100x100)\n"
-    "  --no-transform     ignore entity 124 transformations\n"
-    "  --method M         blank development: robust (default) or thesis\n"
-    "  --epsilon E        thesis method: common-normal condition number (default 0.3)\n"
-    "  --direction x,y,z  punch direction (default 0,0,1)\n"
-    "  --min-draft DEG    draft threshold for the visibility report (default 0)\n"
-    "  --inward           orient normals inward for the Gaussian map\n"
-    "  --size WxH         picture size in pixels (default 800x600)\n"
-    "  --frames N         frames of the forming animation (default 24; 0: none)\n"
-    "  --quiet            no progress lines\n";
+static void usage(FILE *f)
+{
+    fputs("usage: unstamp report FILE.igs --out DIR [options]\n"
+          "\n"
+          "The whole assessment of a part in one run: reads the IGES file (FILE '-' is\n"
+          "standard input) and lists its surfaces, tessellates the chosen one, develops the\n"
+          "blank, computes the strains and the formability verdict, tests visibility, and\n"
+          "writes into DIR (created if missing):\n"
+          "  report.txt     the one-page summary (also printed on standard output)\n"
+          "  report.json    the same figures for scripts: part, blank, strain, visibility\n"
+          "                 (what info, develop, strain and visibility --json print),\n"
+          "                 verdict, warnings, pictures\n"
+          "  report.html    the summary and every picture; opens in any browser, offline\n"
+          "  part.png blank.png strain_major.png strain_minor.png thinning.png zones.png\n"
+          "  fld.png gauss.png dieset.png forming.gif   the pictures\n"
+          "  blank.dxf blank.svg blank.igs              the blank outline (trim line)\n"
+          "  strain.vtk strain_blank.vtk                strain fields for ParaView\n"
+          "  vertices.csv triangles.csv                 per grid vertex, per triangle\n"
+          "All files are written together at the end (as NAME.tmp, then renamed): a run\n"
+          "that fails or is interrupted leaves DIR as it was, and the error names the stage\n"
+          "that failed (read, tessellate, develop, strain, visibility, pictures, files).\n"
+          "\n"
+          "part and blank:\n"
+          "  --out DIR          the output folder (required)\n"
+          "  --surface DE       the surface by directory-entry number (default: the\n"
+          "                     largest usable entity 128, 143 or 144)\n"
+          "  --grid MxN         tessellation grid (default 100x100; 2..4000 a side)\n"
+          "  --no-transform     ignore the entity 124 transformation of the surface\n"
+          "  --method M         blank development: robust (default) or thesis\n"
+          "  --epsilon E        thesis method: common-normal condition number (default 0.3)\n"
+          "  --direction x,y,z  punch direction (default 0,0,1); also the blank plane's\n"
+          "                     normal\n"
+          "\n"
+          "visibility:\n"
+          "  --min-draft DEG    also count triangles with less draft than DEG degrees\n"
+          "                     (default 0)\n"
+          "  --inward           orient triangle normals against S_u x S_v\n"
+          "\n"
+          "pictures:\n"
+          "  --size WxH         picture size in pixels (default 800x600, 64..4096 a side;\n"
+          "                     the forming GIF is half of it)\n"
+          "  --frames N         frames of the forming GIF (default 24; 0: no GIF)\n"
+          "\n",
+          f);
+    cli_strain_help(f);
+    fputs("\n"
+          "  --quiet            no progress lines on standard error and no summary on\n"
+          "                     standard output (the files are written all the same)\n"
+          "\n"
+          "exit status: 0 success, 1 failure of the input or computation, 2 wrong usage\n",
+          f);
+}
+
+#define MAX_WARNINGS 12
+#define MAX_PICTURES 12
 
 typedef struct report_opts {
     const char *path;
     const char *outdir;
     cli_develop_args da;
-    long m, n;
     int no_transform;
-    ust_develop_opts dev;
     cli_strain_opts strain;
     double min_draft;
     int inward;
-    int direction_given;
     long width, height;
     long frames;
 } report_opts;
@@ -55,6 +94,7 @@ typedef struct report {
     report_opts o;
     cli_part part;
     ust_grid grid;
+    ust_vec3 lo, hi;          /* the part's bounding box */
     ust_real true_area;
     ust_blank blank;
     ust_material material;
@@ -62,10 +102,13 @@ typedef struct report {
     cli_develop_stats dstats;
     ust_gmap gmap;
     ust_vis_result vis;
-    double ms_tessellate, ms_develop, ms_strain, ms_visibility, ms_pictures;
-    char pictures[16][40];
-    char captions[16][96];
+    double ms_tessellate;
+    const char *pictures[MAX_PICTURES];
+    const char *captions[MAX_PICTURES];
     int picture_count;
+    char warnings[MAX_WARNINGS][240];
+    int warning_count;
+    cli_outset set;
 } report;
 
 static int join(char *buf, size_t cap, const char *dir, const char *name)
@@ -80,9 +123,17 @@ static int stage_fail(const char *path, const char *stage)
     return CLI_FAIL;
 }
 
+/* ---- Options ---------------------------------------------------------------------- */
+
+static int bad_value(void)
+{
+    fprintf(stderr, "see 'unstamp report --help'\n");
+    return CLI_USAGE;
+}
+
 static int parse(int argc, char **argv, report_opts *o)
 {
-    int i;
+    int i, files_only = 0;
     memset(o, 0, sizeof *o);
     o->width = 800;
     o->height = 600;
@@ -92,10 +143,20 @@ static int parse(int argc, char **argv, report_opts *o)
     for (i = 1; i < argc; i++) {
         int r;
         const char *s;
+        if (files_only || argv[i][0] != '-' || argv[i][1] == '\0') {
+            if (o->path != NULL) {
+                return cli_usage_error("report", "one file only ('%s' and '%s')", o->path,
+                                       argv[i]);
+            }
+            o->path = argv[i];
+            continue;
+        }
+        if (cli_flag(argv, i, "--")) {
+            files_only = 1;
+            continue;
+        }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
-            fputs(usage, stdout);
-            cli_develop_help(stdout);
-            cli_strain_help(stdout);
+            usage(stdout);
             return -1;
         }
         if (cli_flag(argv, i, "--no-transform")) {
@@ -112,298 +173,432 @@ static int parse(int argc, char **argv, report_opts *o)
             (r = cli_strain_parse(argc, argv, &i, &o->strain)) != 0 ||
             (r = cli_develop_parse_opt(argc, argv, &i, &o->da)) != 0) {
             if (r < 0) {
-                return CLI_USAGE;
+                return bad_value();
             }
             continue;
         }
         if ((r = cli_opt_str(argc, argv, &i, "--size", &s)) != 0) {
             char *end;
             if (r < 0) {
-                return CLI_USAGE;
+                return bad_value();
             }
             o->width = strtol(s, &end, 10);
-            if (*end != 'x' || (o->height = strtol(end + 1, &end, 10), *end != '\0') ||
+            if (end == s || *end != 'x' ||
+                (s = end + 1, o->height = strtol(s, &end, 10), end == s || *end != '\0') ||
                 o->width < 64 || o->height < 64 || o->width > 4096 || o->height > 4096) {
                 return cli_usage_error("report", "--size must be WxH, 64..4096 each");
             }
             continue;
         }
-        if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return cli_usage_error("report", "unknown option '%s'", argv[i]);
-        }
-        if (o->path != NULL) {
-            return cli_usage_error("report", "one file only ('%s' and '%s')", o->path, argv[i]);
-        }
-        o->path = argv[i];
-    }
-    if (o->path == NULL) {
-        return cli_usage_error("report", "no IGES file given");
+        return cli_usage_error("report", "unknown option '%s'", argv[i]);
     }
     if (o->da.grid_file != NULL || o->da.json || o->da.svg != NULL || o->da.dxf != NULL ||
         o->da.csv != NULL || o->da.iges != NULL) {
         return cli_usage_error("report", "--grid-file, --json, --svg, --dxf, --csv and --iges "
                                          "belong to 'unstamp develop'; report writes them all");
     }
-    if (o->outdir == NULL) {
+    if (o->path == NULL) {
+        return cli_usage_error("report", "no IGES file given");
+    }
+    if (o->outdir == NULL || o->outdir[0] == '\0') {
         return cli_usage_error("report", "--out DIR is required");
+    }
+    if (strcmp(o->outdir, "-") == 0) {
+        return cli_usage_error("report", "--out needs a folder (the report is several files; "
+                                         "the summary goes to standard output anyway)");
     }
     if (o->frames < 0 || o->frames == 1 || o->frames > 400) {
         return cli_usage_error("report", "--frames must be 0 or 2..400");
     }
-    o->m = o->da.grid_m;
-    o->n = o->da.grid_n;
-    o->dev = o->da.opts;
+    if (!(o->min_draft >= -90 && o->min_draft <= 90)) {
+        return cli_usage_error("report", "--min-draft must be between -90 and 90 degrees");
+    }
+    o->da.input = o->path;
     return 0;
 }
 
 /* ---- Pictures --------------------------------------------------------------------- */
 
-static int save_picture(cli_env *env, report *r, const ust_image *img, const char *name,
-                        const char *caption)
+static int stage_png(report *r, const ust_image *img, const char *name,
+                     const char *caption)
 {
     char path[4096];
+    cli_file f;
+    ust_status st;
     if (join(path, sizeof path, r->o.outdir, name) != 0) {
         cli_error("%s: output path too long", r->o.outdir);
         return CLI_FAIL;
     }
-    if (cli_image_write(env, img, path) != 0) {
+    cli_file_open(&f, path);
+    st = ust_png_write(img, cli_file_write, &f);
+    if (st != UST_OK) {
+        cli_file_abort(&f);
+        cli_error("%s: cannot encode the image: %s", path, ust_status_str(st));
         return CLI_FAIL;
     }
-    if (r->picture_count < 16) {
-        snprintf(r->pictures[r->picture_count], sizeof r->pictures[0], "%s", name);
-        snprintf(r->captions[r->picture_count], sizeof r->captions[0], "%s", caption);
+    if (cli_outset_add(&r->set, &f) != 0) {
+        return CLI_FAIL;
+    }
+    if (r->picture_count < MAX_PICTURES) {
+        r->pictures[r->picture_count] = name;
+        r->captions[r->picture_count] = caption;
         r->picture_count++;
     }
     return 0;
 }
 
-static void scene_opts(const report *r, ust_scene_opts *so, const char *title)
+/* The view options `unstamp render` starts from, at the report's size and grid. */
+static void view_opts(const report *r, cli_view_opts *vo, long w, long h)
 {
-    ust_scene_opts_default(so, (uint32_t)r->o.width, (uint32_t)r->o.height);
-    so->title = title;
+    cli_view_opts_default(vo);
+    vo->w = w;
+    vo->h = h;
+    vo->m = (long)r->grid.m;
+    vo->n = (long)r->grid.n;
 }
 
-/* Renders one view with a fresh mark on both arenas and writes it. */
-#define RENDER(call, name, caption)                                                       \
-    do {                                                                                  \
-        ust_arena_mark mo_ = ust_arena_save(&env->out);                                   \
-        ust_image img_;                                                                   \
-        ust_diag d_;                                                                      \
-        ust_diag_clear(&d_);                                                              \
-        if ((call) != UST_OK) {                                                           \
-            cli_error_diag(r->o.path, &d_);                                               \
-            ust_arena_restore(&env->out, mo_);                                            \
-            return CLI_FAIL;                                                              \
-        }                                                                                 \
-        if (save_picture(env, r, &img_, (name), (caption)) != 0) {                        \
-            ust_arena_restore(&env->out, mo_);                                            \
-            return CLI_FAIL;                                                              \
-        }                                                                                 \
-        ust_arena_restore(&env->out, mo_);                                                \
-    } while (0)
+static int view_fail(report *r, const char *what, ust_status st, const ust_diag *d)
+{
+    return cli_view_fail(r->o.path, what, st, d);
+}
+
+static int strain_picture(cli_env *env, report *r, cli_field which, const char *name,
+                          const char *caption)
+{
+    cli_view_opts vo;
+    ust_scene_opts so;
+    ust_scalar_field sf;
+    cli_zone_map zm;
+    ust_image img;
+    ust_diag d;
+    ust_status st;
+    ust_arena_mark mo = ust_arena_save(&env->out);
+    int rc;
+    view_opts(r, &vo, r->o.width, r->o.height);
+    cli_view_scene_opts(&vo, &r->grid, &so);
+    ust_diag_clear(&d);
+    st = cli_scene_field(&r->strain.field, &r->strain.verdict, which, false, UST_RAMP_SPECTRUM,
+                         &sf, &zm, &env->out);
+    if (st == UST_OK) {
+        st = ust_scene_strain(&r->grid, &r->blank, &sf, &so, &img, &env->out, &env->scratch,
+                              &d);
+    }
+    rc = st == UST_OK ? stage_png(r, &img, name, caption) : view_fail(r, "strain", st, &d);
+    ust_arena_restore(&env->out, mo);
+    return rc;
+}
 
 static int pictures(cli_env *env, report *r)
 {
+    cli_view_opts vo;
     ust_scene_opts so;
-    ust_scalar_field field;
-    ust_fld_data fld;
-    ust_vec2 curve[64];
-    size_t k;
-    const ust_strain_field *sf = &r->strain.field;
-    static const ust_rgb zone_colours[UST_ZONE_COUNT] = {
-        {220, 30, 30}, {250, 160, 20}, {40, 170, 70}, {150, 150, 150},
-        {60, 120, 220}, {150, 60, 200}, {0, 0, 0}};
-    static const char *const zone_names[UST_ZONE_COUNT] = {
-        "split", "risk of split", "safe", "insufficient stretch", "compression",
-        "wrinkling tendency", "invalid"};
-    ust_real *zone_values;
-    ust_arena_mark mark = ust_arena_save(&env->out);
-
-    scene_opts(r, &so, "part");
-    RENDER(ust_scene_part(&r->grid, &so, &img_, &env->out, &env->scratch, &d_), "part.png",
-           "The part: shaded surface with its parameter grid");
-    scene_opts(r, &so, "developed blank over the part's footprint");
-    RENDER(ust_scene_blank(&r->blank, &r->grid, r->o.dev.direction, true, &so, &img_, &env->out,
-                           &env->scratch, &d_),
-           "blank.png", "The developed blank: mapped grid, trim line and start points");
-
-    scene_opts(r, &so, "major strain");
-    ust_scalar_field_default(&field, sf->major, true, "major strain (true)", UST_RAMP_SPECTRUM);
-    RENDER(ust_scene_strain(&r->grid, &r->blank, &field, &so, &img_, &env->out, &env->scratch,
-                            &d_),
-           "strain_major.png", "Major strain on the part and on the blank");
-    scene_opts(r, &so, "minor strain");
-    ust_scalar_field_default(&field, sf->minor, true, "minor strain (true)", UST_RAMP_SPECTRUM);
-    field.symmetric = true;
-    RENDER(ust_scene_strain(&r->grid, &r->blank, &field, &so, &img_, &env->out, &env->scratch,
-                            &d_),
-           "strain_minor.png", "Minor strain on the part and on the blank");
-    {
-        ust_real *thin = UST_NEW(&env->out, ust_real, sf->tri_count);
-        if (thin == NULL) {
-            cli_error("%s: out of arena memory for the thinning map", r->o.path);
-            return CLI_FAIL;
-        }
-        for (k = 0; k < sf->tri_count; k++) {
-            thin[k] = sf->flags[k] != 0 ? (ust_real)NAN
-                                        : ust_strain_thinning(sf->major[k], sf->minor[k]);
-        }
-        scene_opts(r, &so, "thinning");
-        ust_scalar_field_default(&field, thin, true, "thinning (1 = 100%)", UST_RAMP_VIRIDIS);
-        RENDER(ust_scene_strain(&r->grid, &r->blank, &field, &so, &img_, &env->out,
-                                &env->scratch, &d_),
-               "thinning.png", "Thinning 1 - t/t0 on the part and on the blank");
-    }
-    zone_values = UST_NEW(&env->out, ust_real, sf->tri_count);
-    if (zone_values == NULL) {
-        cli_error("%s: out of arena memory for the zone map", r->o.path);
-        return CLI_FAIL;
-    }
-    for (k = 0; k < sf->tri_count; k++) {
-        zone_values[k] = (ust_real)r->strain.verdict.zone[k];
-    }
-    scene_opts(r, &so, "formability zones");
-    ust_scalar_field_default(&field, zone_values, true, "zone", UST_RAMP_SPECTRUM);
-    field.category_count = UST_ZONE_COUNT;
-    field.category_colours = zone_colours;
-    field.category_names = zone_names;
-    RENDER(ust_scene_strain(&r->grid, &r->blank, &field, &so, &img_, &env->out, &env->scratch,
-                            &d_),
-           "zones.png", "Formability zones on the part and on the blank");
-
-    for (k = 0; k < 64; k++) {
-        ust_real e2 = UST_R(-0.6) + (ust_real)k * UST_R(1.0) / UST_R(63.0);
-        curve[k].x = e2;
-        curve[k].y = ust_flc_limit(&r->strain.verdict.flc, e2);
-    }
-    ust_fld_data_default(&fld, sf->minor, sf->major, sf->tri_count);
-    fld.zone = r->strain.verdict.zone;
-    fld.zone_count = UST_ZONE_COUNT;
-    fld.zone_colours = zone_colours;
-    fld.zone_names = zone_names;
-    fld.curve = curve;
-    fld.curve_count = 64;
-    fld.margin = (ust_real)r->o.strain.margin;
-    scene_opts(r, &so, "forming-limit diagram");
-    RENDER(ust_scene_fld(&fld, &so, &img_, &env->out, &env->scratch, &d_), "fld.png",
-           "Forming-limit diagram: every triangle's (minor, major) strain");
-
-    {
-        ust_vec3 zero = {0, 0, 0};
-        ust_vec3 circle = r->vis.hemi.hemispherical ? r->vis.hemi.direction : zero;
-        ust_vec3 best = r->vis.has_best ? r->vis.best.direction : zero;
-        scene_opts(r, &so, "Gaussian sphere");
-        RENDER(ust_scene_gauss(r->gmap.n, r->gmap.count, circle, r->o.dev.direction, best,
-                               &so, &img_, &env->out, &env->scratch, &d_),
-               "gauss.png", "Gaussian map of the triangle normals with the punch directions");
-    }
-    scene_opts(r, &so, "die set");
-    so.transparent = true;
-    RENDER(ust_scene_dieset(&r->grid, NULL, &so, &img_, &env->out, &env->scratch, &d_),
-           "dieset.png", "The press-forming die set sized from the part");
-    ust_arena_restore(&env->out, mark);
-    return 0;
-}
-
-static int forming_gif(cli_env *env, report *r)
-{
-    ust_arena_mark mo = ust_arena_save(&env->out);
-    ust_scene_opts so;
-    ust_grid start;
-    ust_vec3 *pos;
-    ust_gif gw;
-    ust_gif_opts go;
-    cli_file f;
-    char path[4096];
-    uint32_t w = (uint32_t)(r->o.width / 2), h = (uint32_t)(r->o.height / 2), k;
+    ust_image img;
     ust_diag d;
     ust_status st;
+    ust_arena_mark mo = ust_arena_save(&env->out);
+    int rc;
+
+    view_opts(r, &vo, r->o.width, r->o.height);
+    cli_view_scene_opts(&vo, &r->grid, &so);
     ust_diag_clear(&d);
-    if (join(path, sizeof path, r->o.outdir, "forming.gif") != 0) {
-        return CLI_FAIL;
-    }
-    pos = UST_NEW(&env->out, ust_vec3, (size_t)r->grid.m * r->grid.n);
-    if (pos == NULL || ust_forming_blank_start(&r->grid, &r->blank, false, pos, &start) != UST_OK) {
-        cli_error("%s: forming: cannot build the start sheet", r->o.path);
-        ust_arena_restore(&env->out, mo);
-        return CLI_FAIL;
-    }
-    ust_scene_opts_default(&so, w, h);
-    cli_file_open(&f, path);
-    ust_gif_opts_default(&go);
-    st = ust_gif_begin(&gw, w, h, &go, cli_file_write, &f, &env->out);
-    for (k = 0; st == UST_OK && k < (uint32_t)r->o.frames; k++) {
-        ust_arena_mark mf = ust_arena_save(&env->out);
-        ust_image img;
-        st = ust_scene_forming(&r->grid, &start, ust_forming_w(k, (uint32_t)r->o.frames), NULL,
-                               &so, &img, &env->out, &env->scratch, &d);
-        if (st == UST_OK) {
-            st = ust_gif_frame(&gw, &img, k + 1 == (uint32_t)r->o.frames ? 200 : 8);
-        }
-        ust_arena_restore(&env->out, mf);
-    }
-    if (st == UST_OK) {
-        st = ust_gif_end(&gw);
-    }
+    st = ust_scene_part(&r->grid, &so, &img, &env->out, &env->scratch, &d);
+    rc = st == UST_OK ? stage_png(r, &img, "part.png",
+                                  "The part: shaded surface with its parameter grid, box size")
+                      : view_fail(r, "part", st, &d);
     ust_arena_restore(&env->out, mo);
-    if (st != UST_OK) {
-        cli_file_abort(&f);
-        if (d.msg[0] == '\0') {
-            ust_diag_set(&d, st, "forming animation: %s", ust_status_str(st));
+    if (rc != 0) {
+        return rc;
+    }
+
+    ust_diag_clear(&d);
+    st = ust_scene_blank(&r->blank, &r->grid, r->o.da.opts.direction, true, &so, &img, &env->out,
+                         &env->scratch, &d);
+    rc = st == UST_OK ? stage_png(r, &img, "blank.png",
+                                  "The developed blank over the part's footprint: mapped grid, "
+                                  "trim line, start points, size")
+                      : view_fail(r, "blank", st, &d);
+    ust_arena_restore(&env->out, mo);
+    if (rc != 0) {
+        return rc;
+    }
+
+    if (strain_picture(env, r, CLI_FIELD_MAJOR, "strain_major.png",
+                       "Major strain (true) on the part and on the blank") != 0 ||
+        strain_picture(env, r, CLI_FIELD_MINOR, "strain_minor.png",
+                       "Minor strain (true) on the part and on the blank") != 0 ||
+        strain_picture(env, r, CLI_FIELD_THINNING, "thinning.png",
+                       "Thinning 1 - t/t0 on the part and on the blank") != 0 ||
+        strain_picture(env, r, CLI_FIELD_ZONE, "zones.png",
+                       "Formability zones on the part and on the blank") != 0) {
+        return CLI_FAIL;
+    }
+
+    {
+        ust_fld_data fd;
+        cli_zone_map zm;
+        ust_diag_clear(&d);
+        st = cli_scene_fld(&r->strain.field, &r->strain.verdict, &fd, &zm, &env->out);
+        if (st == UST_OK) {
+            st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
         }
-        cli_error_diag(r->o.path, &d);
+        rc = st == UST_OK ? stage_png(r, &img, "fld.png",
+                                      "Forming-limit diagram: every triangle's (minor, major) "
+                                      "strain, the limit curve and the safety margin")
+                          : view_fail(r, "fld", st, &d);
+        ust_arena_restore(&env->out, mo);
+        if (rc != 0) {
+            return rc;
+        }
+    }
+
+    {
+        ust_vec3 circle, best;
+        cli_scene_gauss_dirs(&r->vis, &circle, &best);
+        ust_diag_clear(&d);
+        st = ust_scene_gauss(r->gmap.n, r->gmap.count, circle, r->o.da.opts.direction, best,
+                             &so, &img, &env->out, &env->scratch, &d);
+        rc = st == UST_OK ? stage_png(r, &img, "gauss.png",
+                                      "Gaussian map of the triangle normals, the punch "
+                                      "direction and the best direction")
+                          : view_fail(r, "gauss", st, &d);
+        ust_arena_restore(&env->out, mo);
+        if (rc != 0) {
+            return rc;
+        }
+    }
+
+    vo.transparent = 1;
+    cli_view_scene_opts(&vo, &r->grid, &so);
+    ust_diag_clear(&d);
+    st = ust_scene_dieset(&r->grid, &vo.dims, &so, &img, &env->out, &env->scratch, &d);
+    rc = st == UST_OK ? stage_png(r, &img, "dieset.png",
+                                  "The press-forming die set sized from the part")
+                      : view_fail(r, "dieset", st, &d);
+    ust_arena_restore(&env->out, mo);
+    return rc;
+}
+
+/* The forming sequence as `unstamp animate --gif-only` draws it, at half the size. */
+static int forming_gif(cli_env *env, report *r)
+{
+    static char caption[96];
+    ust_arena_mark mo = ust_arena_save(&env->out);
+    cli_view_opts vo;
+    ust_scene_opts so;
+    cli_forming fm;
+    cli_anim_opts ao;
+    cli_file f;
+    char path[4096];
+    ust_diag d;
+    ust_status st;
+    int rc;
+    if (join(path, sizeof path, r->o.outdir, "forming.gif") != 0) {
+        cli_error("%s: output path too long", r->o.outdir);
         return CLI_FAIL;
     }
-    if (cli_file_commit(&f) != 0) {
+    view_opts(r, &vo, r->o.width / 2, r->o.height / 2);
+    cli_view_scene_opts(&vo, &r->grid, &so);
+    ust_diag_clear(&d);
+    st = cli_forming_init(&fm, &r->grid, &r->part.surface, CLI_START_BLANK, &r->blank, &env->out,
+                          &d);
+    if (st != UST_OK) {
+        ust_arena_restore(&env->out, mo);
+        return view_fail(r, "forming", st, &d);
+    }
+    cli_anim_opts_default(&ao);
+    ao.frames = r->o.frames;
+    ao.progress = 0;
+    cli_file_open(&f, path);
+    rc = cli_anim_run(env, r->o.path, &fm, &vo.dims, &so, &ao, &f);
+    ust_arena_restore(&env->out, mo);
+    if (rc != 0 || cli_outset_add(&r->set, &f) != 0) {
         return CLI_FAIL;
     }
-    if (r->picture_count < 16) {
-        snprintf(r->pictures[r->picture_count], sizeof r->pictures[0], "forming.gif");
-        snprintf(r->captions[r->picture_count], sizeof r->captions[0],
-                 "The forming sequence: the blank drawn into the die (%ld frames)", r->o.frames);
+    snprintf(caption, sizeof caption,
+             "The forming sequence: the blank drawn into the die (%ld frames)", r->o.frames);
+    if (r->picture_count < MAX_PICTURES) {
+        r->pictures[r->picture_count] = "forming.gif";
+        r->captions[r->picture_count] = caption;
         r->picture_count++;
     }
     return 0;
+}
+
+/* ---- Warnings --------------------------------------------------------------------- */
+
+static void warn(report *r, const char *fmt, ...)
+{
+    va_list ap;
+    if (r->warning_count >= MAX_WARNINGS) {
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(r->warnings[r->warning_count], sizeof r->warnings[0], fmt, ap);
+    va_end(ap);
+    r->warning_count++;
+}
+
+static const ust_iges_surface_info *chosen_info(const report *r)
+{
+    const ust_iges *doc = (const ust_iges *)r->part.doc;
+    return doc != NULL ? ust_iges_surface_find(doc, r->part.de) : NULL;
+}
+
+/* What makes the figures unreliable, or the part hard to stamp, in plain words. */
+static void find_warnings(report *r)
+{
+    const ust_blank *b = &r->blank;
+    const ust_strain_stats *s = &r->strain.field.stats;
+    const ust_vis_result *v = &r->vis;
+    const ust_iges_surface_info *si = chosen_info(r);
+    size_t invalid = s->nonfinite_count + s->zero_blank_count + s->flipped_count;
+    double disc = r->true_area > 0 ? 100.0 * ((double)b->area_3d - (double)r->true_area) /
+                                         (double)r->true_area
+                                   : 0.0;
+    if (b->fallback) {
+        warn(r, "the thesis method failed or left vertices unmapped; the robust method "
+                "developed the blank instead");
+    }
+    if (b->flipped_triangles > 0) {
+        warn(r, "%zu blank triangles are turned over or of zero area: the development failed "
+                "there and their strains are invalid (try a finer --grid or --method robust)",
+             b->flipped_triangles);
+    }
+    if (s->nonfinite_count > 0) {
+        warn(r, "%zu triangles have non-finite coordinates: no strain there",
+             s->nonfinite_count);
+    }
+    if (b->flipped_triangles == 0 && invalid > s->nonfinite_count) {
+        warn(r, "%zu blank triangles are turned over or of zero area: their strains are "
+                "invalid (left out of the statistics)", invalid - s->nonfinite_count);
+    }
+    if ((double)b->tri_err_p99 > 0.01) {
+        warn(r, "the blank keeps each triangle's area only to %.1f%% (99th percentile): the "
+                "strains are locally approximate; a finer --grid reduces it",
+             100.0 * (double)b->tri_err_p99);
+    }
+    if (fabs(disc) > 0.5) {
+        warn(r, "the %ld x %ld grid misses %.2f%% of the surface's area: use a finer --grid",
+             r->o.da.grid_m, r->o.da.grid_n, -disc);
+    }
+    if (si != NULL && si->trimmed) {
+        warn(r, "DE %u is a trimmed surface: its whole untrimmed base surface was assessed, "
+                "not the trimmed face", (unsigned)si->de);
+    }
+    if (!v->hemi.hemispherical) {
+        if (v->hemi.weakly) {
+            warn(r, "no punch direction gives every triangle a positive draft: at best walls "
+                    "are parallel to the punch (0 deg draft); the part needs draft to release");
+        } else {
+            warn(r, "the normals do not lie in one hemisphere: no single punch direction "
+                    "stamps this part (it has undercuts: a cam, a second operation or a "
+                    "change of shape is needed)");
+        }
+    }
+    if (v->given.undercut_count > 0) {
+        if (v->hemi.hemispherical && v->has_best) {
+            warn(r, "the punch direction (%.4g, %.4g, %.4g) leaves %zu triangles (%.1f mm^2) "
+                    "without draft; the best direction below has none",
+                 (double)v->given.direction.x, (double)v->given.direction.y,
+                 (double)v->given.direction.z, v->given.undercut_count,
+                 (double)v->given.undercut_area);
+        } else {
+            warn(r, "%zu triangles (%.1f mm^2) have no draft (draft <= 0) along the punch "
+                    "direction (%.4g, %.4g, %.4g)",
+                 v->given.undercut_count, (double)v->given.undercut_area,
+                 (double)v->given.direction.x, (double)v->given.direction.y,
+                 (double)v->given.direction.z);
+        }
+    }
+    if (r->o.min_draft > 0 && v->given.below_count > v->given.undercut_count) {
+        warn(r, "%zu triangles (%.1f mm^2) have less than the %.3g deg of draft asked for "
+                "(--min-draft)",
+             v->given.below_count - v->given.undercut_count,
+             (double)(v->given.below_area - v->given.undercut_area), r->o.min_draft);
+    }
 }
 
 /* ---- Text summary ----------------------------------------------------------------- */
 
-static const char *yesno(int b)
+/* x, with values that print as zero at `prec` decimals printed as 0 (not -0.0000). */
+static double nz(double x, int prec)
 {
-    return b ? "yes" : "no";
+    double half = 0.5;
+    int k;
+    for (k = 0; k < prec; k++) {
+        half /= 10.0;
+    }
+    return fabs(x) < half ? 0.0 : x;
 }
 
-static void warnings(const report *r, cli_file *f, const char *bullet)
+static const char *zone_words(ust_zone z)
 {
-    int any = 0;
-    if (r->blank.fallback) {
-        cli_file_printf(f, "%sthe thesis method failed; the robust method developed the blank\n",
-                        bullet);
-        any = 1;
+    static const char *const words[UST_ZONE_COUNT] = {
+        "split", "risk of split", "safe", "insufficient stretch", "compression",
+        "wrinkling tendency", "invalid"};
+    return (unsigned)z < UST_ZONE_COUNT ? words[z] : "?";
+}
+
+static const char *verdict_words(const report *r)
+{
+    const char *w = cli_strain_verdict_word(&r->strain);
+    if (strcmp(w, "split") == 0) {
+        return "split predicted";
     }
-    if (r->blank.flipped_triangles > 0) {
-        cli_file_printf(f, "%s%zu blank triangles are flipped: strains there are invalid\n",
-                        bullet, r->blank.flipped_triangles);
-        any = 1;
+    if (strcmp(w, "risk") == 0) {
+        return "risk of split (within the safety margin)";
     }
-    if (!r->vis.hemi.hemispherical) {
-        cli_file_printf(f, "%sthe normals do not lie in one hemisphere: no single punch "
-                           "direction stamps this part\n", bullet);
-        any = 1;
+    return "no split predicted";
+}
+
+static void extreme_row(cli_file *f, const char *name, const ust_strain_extreme *mx,
+                        const ust_strain_extreme *mn, double scale, int prec)
+{
+    if (mx->tri == SIZE_MAX) {
+        cli_file_printf(f, "    %-18s %9s\n", name, "-");
+        return;
     }
-    if (r->vis.given.undercut_count > 0) {
-        cli_file_printf(f, "%sthe given punch direction undercuts %zu triangles (%.1f mm^2)\n",
-                        bullet, r->vis.given.undercut_count, (double)r->vis.given.undercut_area);
-        any = 1;
+    cli_file_printf(f, "    %-18s %9.*f  (%.3f, %.3f)  %9.*f  (%.3f, %.3f)\n", name, prec,
+                    nz(scale * (double)mx->value, prec), (double)mx->u, (double)mx->v, prec,
+                    nz(scale * (double)mn->value, prec), (double)mn->u, (double)mn->v);
+}
+
+static void text_surfaces(const report *r, cli_file *f)
+{
+    const ust_iges *doc = (const ust_iges *)r->part.doc;
+    uint32_t i, shown = 0, usable = 0;
+    if (doc == NULL) {
+        return;
     }
-    if (r->strain.field.stats.nonfinite_count + r->strain.field.stats.zero_blank_count > 0) {
-        cli_file_printf(f, "%s%zu triangles have no valid strain\n", bullet,
-                        r->strain.field.stats.nonfinite_count +
-                            r->strain.field.stats.zero_blank_count);
-        any = 1;
+    for (i = 0; i < doc->surface_count; i++) {
+        usable += doc->surfaces[i].status == UST_OK;
     }
-    if (!any) {
-        cli_file_printf(f, "%snone\n", bullet);
+    cli_file_printf(f, "  surfaces    %u in the file, %u usable:\n", (unsigned)doc->surface_count,
+                    (unsigned)usable);
+    for (i = 0; i < doc->surface_count; i++) {
+        const ust_iges_surface_info *s = &doc->surfaces[i];
+        int chosen = s->de == r->part.de;
+        if (shown >= 8 && !chosen) {
+            continue;
+        }
+        shown++;
+        cli_file_printf(f, "    %s DE %-5u type %u", chosen ? "*" : " ", (unsigned)s->de,
+                        (unsigned)s->type);
+        if (s->type != 128) {
+            cli_file_printf(f, " on DE %u (type %u)", (unsigned)s->base_de,
+                            (unsigned)s->base_type);
+        }
+        if (s->area_mm2 > 0) {
+            cli_file_printf(f, ", about %.6g mm^2", s->area_mm2);
+        }
+        cli_file_printf(f, "%s%s\n", s->trimmed ? ", trimmed" : "",
+                        s->status == UST_OK          ? ""
+                        : s->status == UST_EUNSUP    ? ", not usable (base not entity 128)"
+                                                     : ", DEFECTIVE");
+    }
+    if (shown < doc->surface_count) {
+        cli_file_printf(f, "      ... and %u more ('unstamp info FILE' lists them all)\n",
+                        (unsigned)(doc->surface_count - shown));
     }
 }
 
@@ -412,82 +607,168 @@ static void text_report(const report *r, cli_file *f)
     const ust_blank *b = &r->blank;
     const ust_strain_stats *s = &r->strain.field.stats;
     const ust_strain_verdict *v = &r->strain.verdict;
+    const ust_vis_result *vr = &r->vis;
     double bw = (double)(b->bbox_max.x - b->bbox_min.x), bh = (double)(b->bbox_max.y - b->bbox_min.y);
-    int z;
-    cli_file_printf(f, "unstamp %s press-forming report\n", UST_VERSION_STRING);
-    cli_file_printf(f, "==================================\n\n");
-    cli_file_printf(f, "Part\n  file        %s\n  system      %s\n  units       %s (converted to mm)\n",
-                    r->o.path, r->part.system, r->part.units);
-    cli_file_printf(f, "  surface     DE %u (type %u) of %u: %s\n", (unsigned)r->part.de,
-                    (unsigned)r->part.entity_type, r->part.surface_count, r->part.why);
+    const char *name = strrchr(r->o.path, '/');
+    int z, k, first = 1;
+    name = name != NULL ? name + 1 : r->o.path;
+    cli_file_printf(f, "unstamp %s press-forming report: %s\n", UST_VERSION_STRING, name);
+    cli_file_printf(f, "=========================================================="
+                       "=====================\n\n");
+
+    cli_file_printf(f, "Verdict\n");
+    if (vr->hemi.hemispherical) {
+        const ust_vec3 *dir = vr->has_best ? &vr->best.direction : &vr->hemi.direction;
+        double draft = vr->has_best ? (double)vr->best.min_draft_deg
+                                    : (double)vr->hemi.direction_min_draft_deg;
+        cli_file_printf(f, "  stampable     yes, in one stroke along (%.3f, %.3f, %.3f), "
+                           "smallest draft %.2f deg\n",
+                        nz((double)dir->x, 3), nz((double)dir->y, 3), nz((double)dir->z, 3),
+                        draft);
+    } else if (vr->hemi.weakly) {
+        cli_file_printf(f, "  stampable     only with zero draft: walls parallel to the punch\n");
+    } else {
+        cli_file_printf(f, "  stampable     no: no single punch direction reaches the whole "
+                           "surface\n");
+    }
+    cli_file_printf(f, "  formability   %s: %s, worst triangle at %.0f%% of the limit (%s)\n",
+                    cli_strain_verdict_word(&r->strain), verdict_words(r),
+                    100.0 * (double)v->worst_ratio, r->material.name);
+    cli_file_printf(f, "  zones        ");
+    for (z = 0; z < UST_ZONE_COUNT; z++) {
+        if (v->count[z] > 0) {
+            cli_file_printf(f, "%s %s %.1f%%", first ? "" : ",", zone_words((ust_zone)z),
+                            100.0 * (double)v->area_fraction[z]);
+            first = 0;
+        }
+    }
+    cli_file_printf(f, "%s of the area\n", first ? " (none)" : "");
+    cli_file_printf(f, "  blank         %.1f x %.1f mm, %.0f mm^2, material utilisation "
+                       "%.1f%%\n",
+                    bw, bh, (double)b->area_2d, 100.0 * (double)b->utilisation);
+    cli_file_printf(f, "  thinning      at most %.1f%%\n",
+                    100.0 * nz((double)s->thinning_max.value, 3));
+    if (r->warning_count == 0) {
+        cli_file_printf(f, "  warnings      none\n\n");
+    } else {
+        cli_file_printf(f, "  warnings      %d (below): the figures need care\n\n",
+                        r->warning_count);
+    }
+
+    cli_file_printf(f, "Part\n  file        %s\n  system      %s\n  units       %s (converted "
+                       "to mm)\n",
+                    r->o.path, r->part.system[0] != '\0' ? r->part.system : "(unspecified)",
+                    r->part.units);
+    cli_file_printf(f, "  size        %.1f x %.1f x %.1f mm (bounding box, x y z)\n",
+                    (double)(r->hi.x - r->lo.x), (double)(r->hi.y - r->lo.y),
+                    (double)(r->hi.z - r->lo.z));
+    text_surfaces(r, f);
+    cli_file_printf(f, "  surface     DE %u (type %u): %s\n", (unsigned)r->part.de,
+                    (unsigned)r->part.entity_type, r->part.why);
     cli_file_printf(f, "  NURBS       degree %d x %d, %d x %d control points%s\n",
                     r->part.surface.degree_u, r->part.surface.degree_v, r->part.surface.count_u,
                     r->part.surface.count_v, r->part.surface.rational ? ", rational" : "");
-    cli_file_printf(f, "  grid        %ld x %ld vertices (%zu triangles)\n", r->o.m, r->o.n,
-                    ust_grid_triangle_count(&r->grid));
-    cli_file_printf(f, "  area        %.2f mm^2 true surface, %.2f mm^2 polyhedral "
-                       "(discretisation %.4f%%)\n\n",
+    cli_file_printf(f, "  grid        %u x %u vertices (%zu triangles)\n", (unsigned)r->grid.m,
+                    (unsigned)r->grid.n, ust_grid_triangle_count(&r->grid));
+    cli_file_printf(f, "  area        %.2f mm^2 true surface; %.2f on the grid (%+.4f%%)\n\n",
                     (double)r->true_area, (double)b->area_3d,
-                    100.0 * ((double)b->area_3d - (double)r->true_area) / (double)r->true_area);
-    cli_file_printf(f, "Blank (%s method)\n", ust_develop_method_name(b->method));
-    cli_file_printf(f, "  outline     %.1f x %.1f mm bounding rectangle, perimeter %.1f mm, "
-                       "%zu points\n", bw, bh, (double)b->perimeter, b->outline_count);
-    cli_file_printf(f, "  blank area  %.2f mm^2; material utilisation %.1f%% of the rectangle\n",
+                    r->true_area > 0 ? nz(100.0 * ((double)b->area_3d - (double)r->true_area) /
+                                              (double)r->true_area, 4)
+                                     : 0.0);
+
+    cli_file_printf(f, "Blank (%s method%s)\n", ust_develop_method_name(b->method),
+                    b->fallback ? ", after the thesis method failed" : "");
+    cli_file_printf(f, "  outline     %.1f x %.1f mm bounding rectangle (the smallest sheet)\n",
+                    bw, bh);
+    cli_file_printf(f, "  perimeter   %.1f mm (the trim line; %zu points)\n",
+                    (double)b->perimeter, b->outline_count);
+    cli_file_printf(f, "  area        %.2f mm^2; material utilisation %.1f%% of the rectangle\n",
                     (double)b->area_2d, 100.0 * (double)b->utilisation);
-    cli_file_printf(f, "  Table 1     3D area %.2f, 2D area %.2f, difference %.5f%%, "
-                       "time %.1f ms, %u vertices, %zu start points\n",
-                    (double)b->area_3d, (double)b->area_2d, (double)b->area_diff_pct,
-                    r->ms_develop, (unsigned)(b->m * b->n), b->start_count);
-    cli_file_printf(f, "  per triangle |A2/A3 - 1|: 99th percentile %.4f%%, largest %.4f%%; "
-                       "flipped triangles %zu\n\n",
-                    100.0 * (double)b->tri_err_p99, 100.0 * (double)b->tri_err_max,
-                    b->flipped_triangles);
-    cli_file_printf(f, "Strains (true strains; %s, t0 %.2f mm, n %.3f; FLD0 %.1f%%)\n",
+    cli_file_printf(f, "  start       %zu start point%s; %zu flipped triangles\n", b->start_count,
+                    b->start_count == 1 ? "" : "s", b->flipped_triangles);
+    cli_file_printf(f, "  area conservation (thesis Table 1)\n");
+    cli_file_printf(f, "    %-11s %14s %14s %12s %9s\n", "grid", "3D area mm^2", "2D area mm^2",
+                    "difference", "time s");
+    {
+        char g[24];
+        snprintf(g, sizeof g, "%u x %u", (unsigned)r->grid.m, (unsigned)r->grid.n);
+        cli_file_printf(f, "    %-11s %14.2f %14.2f %11.5f%% %9.3f\n", g, (double)b->area_3d,
+                        (double)b->area_2d, nz((double)b->area_diff_pct, 5),
+                        r->dstats.time_ms / 1000.0);
+    }
+    cli_file_printf(f, "    per triangle |A2/A3 - 1|: 99th percentile %.3f%%, largest %.3f%%\n\n",
+                    100.0 * (double)b->tri_err_p99, 100.0 * (double)b->tri_err_max);
+
+    cli_file_printf(f, "Strains (true strains; %s, t0 %.2f mm, n %.3f; FLD0 %.1f%%, margin "
+                       "%.0f%%)\n",
                     r->material.name, (double)r->material.thickness_mm, (double)r->material.n,
-                    100.0 * (double)v->flc.fld0);
-    cli_file_printf(f, "  Table 2     major %.4f .. %.4f, minor %.4f .. %.4f, average %.4f .. %.4f\n",
-                    (double)s->major_min.value, (double)s->major_max.value,
-                    (double)s->minor_min.value, (double)s->minor_max.value,
-                    (double)s->average_min.value, (double)s->average_max.value);
-    cli_file_printf(f, "  equivalent  max %.4f (at u %.3f v %.3f), mean %.4f\n",
-                    (double)s->equivalent_max.value, (double)s->equivalent_max.u,
-                    (double)s->equivalent_max.v, (double)s->equivalent_mean);
-    cli_file_printf(f, "  thinning    max %.1f%% (at u %.3f v %.3f)\n",
-                    100.0 * (double)s->thinning_max.value, (double)s->thinning_max.u,
-                    (double)s->thinning_max.v);
+                    100.0 * (double)v->flc.fld0, 100.0 * r->o.strain.margin);
+    cli_file_printf(f, "  strain extremes (thesis Table 2)\n");
+    cli_file_printf(f, "    %-18s %9s  %-14s  %9s  %s\n", "", "maximum", "at (u, v)",
+                    "minimum", "at (u, v)");
+    extreme_row(f, "major", &s->major_max, &s->major_min, 1.0, 4);
+    extreme_row(f, "minor", &s->minor_max, &s->minor_min, 1.0, 4);
+    extreme_row(f, "average (e1+e2)/2", &s->average_max, &s->average_min, 1.0, 4);
+    extreme_row(f, "equivalent", &s->equivalent_max, &s->equivalent_min, 1.0, 4);
+    extreme_row(f, "thinning %", &s->thinning_max, &s->thinning_min, 100.0, 2);
+    if (s->thinning_max.tri != SIZE_MAX) {
+        double t0 = (double)r->material.thickness_mm;
+        cli_file_printf(f, "  thickness   %.3f to %.3f mm (t0 %.2f mm); mean equivalent strain "
+                           "%.4f\n",
+                        t0 * (1.0 - (double)s->thinning_max.value),
+                        t0 * (1.0 - (double)s->thinning_min.value), t0,
+                        (double)s->equivalent_mean);
+    }
     cli_file_printf(f, "  zones      ");
-    for (z = 0; z < UST_ZONE_COUNT; z++) {
+    for (z = 0, first = 1; z < UST_ZONE_COUNT; z++) {
         if (v->count[z] > 0) {
-            cli_file_printf(f, " %s %.1f%%;", ust_zone_name((ust_zone)z),
+            cli_file_printf(f, "%s %s %.1f%%", first ? "" : ",", zone_words((ust_zone)z),
                             100.0 * (double)v->area_fraction[z]);
+            first = 0;
         }
     }
-    cli_file_printf(f, "\n  verdict     %s (worst triangle %zu at u %.3f v %.3f: %.0f%% of the "
-                       "limit)\n\n",
-                    cli_strain_verdict_word(&r->strain), v->worst_tri, (double)v->worst_u,
-                    (double)v->worst_v, 100.0 * (double)v->worst_ratio);
+    cli_file_printf(f, "%s of the part area\n", first ? " (none)" : "");
+    cli_file_printf(f, "  verdict     %s: %s (worst triangle at %.0f%% of the limit)\n",
+                    cli_strain_verdict_word(&r->strain), verdict_words(r),
+                    100.0 * (double)v->worst_ratio);
+    cli_file_printf(f, "  worst       triangle %zu at (u, v) (%.3f, %.3f): major %.4f, minor "
+                       "%.4f\n\n",
+                    v->worst_tri, (double)v->worst_u, (double)v->worst_v,
+                    nz((double)v->worst_major, 4), nz((double)v->worst_minor, 4));
+
     cli_file_printf(f, "Visibility (%zu triangle normals)\n", r->gmap.count);
-    cli_file_printf(f, "  stampable in one direction: %s\n", yesno(r->vis.hemi.hemispherical));
-    if (r->vis.hemi.hemispherical) {
-        cli_file_printf(f, "  feasible punch direction (%.4f, %.4f, %.4f), minimum draft %.2f deg\n",
-                        (double)r->vis.hemi.direction.x, (double)r->vis.hemi.direction.y,
-                        (double)r->vis.hemi.direction.z,
-                        (double)r->vis.hemi.direction_min_draft_deg);
+    cli_file_printf(f, "  one punch direction stamps it: %s\n",
+                    vr->hemi.hemispherical ? "yes"
+                    : vr->hemi.weakly      ? "no (at best with walls of zero draft)"
+                                           : "no");
+    if (vr->hemi.hemispherical) {
+        cli_file_printf(f, "  feasible punch direction (%.4f, %.4f, %.4f), minimum draft "
+                           "%.2f deg\n",
+                        nz((double)vr->hemi.direction.x, 4), nz((double)vr->hemi.direction.y, 4),
+                        nz((double)vr->hemi.direction.z, 4),
+                        (double)vr->hemi.direction_min_draft_deg);
     }
-    if (r->vis.has_best) {
+    if (vr->has_best) {
         cli_file_printf(f, "  best direction (%.4f, %.4f, %.4f), minimum draft %.2f deg\n",
-                        (double)r->vis.best.direction.x, (double)r->vis.best.direction.y,
-                        (double)r->vis.best.direction.z, (double)r->vis.best.min_draft_deg);
+                        nz((double)vr->best.direction.x, 4), nz((double)vr->best.direction.y, 4),
+                        nz((double)vr->best.direction.z, 4), (double)vr->best.min_draft_deg);
     }
-    cli_file_printf(f, "  given direction (%.4f, %.4f, %.4f): minimum draft %.2f deg, "
-                       "%zu undercut triangles (%.1f mm^2)\n\n",
-                    (double)r->vis.given.direction.x, (double)r->vis.given.direction.y,
-                    (double)r->vis.given.direction.z, (double)r->vis.given.min_draft_deg,
-                    r->vis.given.undercut_count, (double)r->vis.given.undercut_area);
+    cli_file_printf(f, "  given direction (%.4f, %.4f, %.4f): minimum draft %.2f deg\n"
+                       "  without draft (<= 0 deg) along it: %zu triangles, %.1f mm^2\n\n",
+                    nz((double)vr->given.direction.x, 4), nz((double)vr->given.direction.y, 4),
+                    nz((double)vr->given.direction.z, 4),
+                    nz((double)vr->given.min_draft_deg, 2), vr->given.undercut_count,
+                    (double)vr->given.undercut_area);
+
     cli_file_printf(f, "Warnings\n");
-    warnings(r, f, "  - ");
-    cli_file_printf(f, "\nThe strain verdict is a geometric estimate from an area-conserving blank, "
-                       "not a\nfinite-element simulation (thesis 6.4).\n");
+    if (r->warning_count == 0) {
+        cli_file_printf(f, "  - none\n");
+    }
+    for (k = 0; k < r->warning_count; k++) {
+        cli_file_printf(f, "  - %s\n", r->warnings[k]);
+    }
+    cli_file_printf(f, "\nThe strain verdict is a geometric estimate from an area-conserving "
+                       "blank, not a\nfinite-element simulation (thesis 6.4).\n");
 }
 
 /* ---- JSON ------------------------------------------------------------------------- */
@@ -503,15 +784,43 @@ static void json_vec3(cli_file *f, ust_vec3 v)
     cli_file_printf(f, "]");
 }
 
-static void json_part(const report *r, cli_file *f)
+/* The members of the `info --json` object (without its braces), indented one level. */
+static void json_info_members(cli_env *env, const report *r, cli_file *f)
+{
+    cli_file tmp;
+    size_t a, e;
+    cli_file_open(&tmp, "-");
+    cli_info_json(env, &tmp, r->o.path, (const ust_iges *)r->part.doc);
+    a = 0;
+    e = tmp.len;
+    while (a < e && tmp.data[a] != '{') {
+        a++;
+    }
+    a++;
+    while (e > a && (tmp.data[e - 1] == '\n' || tmp.data[e - 1] == ' ')) {
+        e--;
+    }
+    if (e > a && tmp.data[e - 1] == '}') {
+        e--;
+    }
+    while (e > a && (tmp.data[e - 1] == '\n' || tmp.data[e - 1] == ' ')) {
+        e--;
+    }
+    for (; a < e; a++) {
+        /* JSON strings hold no raw newline, so every newline is layout. */
+        cli_file_write(f, &tmp.data[a], 1);
+        if (tmp.data[a] == '\n') {
+            cli_file_write(f, "  ", 2);
+        }
+    }
+    cli_file_abort(&tmp);
+}
+
+static void json_part(cli_env *env, const report *r, cli_file *f)
 {
     const ust_nurbs_surface *s = &r->part.surface;
-    cli_file_printf(f, "{\n    \"file\": ");
-    cli_json_str(f, r->o.path);
-    cli_file_printf(f, ",\n    \"system\": ");
-    cli_json_str(f, r->part.system);
-    cli_file_printf(f, ",\n    \"units\": ");
-    cli_json_str(f, r->part.units);
+    cli_file_printf(f, "{");
+    json_info_members(env, r, f);
     cli_file_printf(f, ",\n    \"surface_count\": %u,\n    \"de\": %u,\n    \"type\": %u,\n"
                        "    \"why\": ",
                     r->part.surface_count, (unsigned)r->part.de, (unsigned)r->part.entity_type);
@@ -529,9 +838,21 @@ static void json_part(const report *r, cli_file *f)
     cli_json_real(f, (double)s->v0);
     cli_file_printf(f, ", ");
     cli_json_real(f, (double)s->v1);
-    cli_file_printf(f, "],\n    \"grid\": [%ld, %ld],\n    \"grid_flags\": %u,\n"
-                       "    \"area_true\": ",
-                    r->o.m, r->o.n, (unsigned)r->grid.flags);
+    cli_file_printf(f, "],\n    \"grid\": [%u, %u],\n    \"grid_flags\": %u,\n"
+                       "    \"bbox\": {\"min\": ",
+                    (unsigned)r->grid.m, (unsigned)r->grid.n, (unsigned)r->grid.flags);
+    json_vec3(f, r->lo);
+    cli_file_printf(f, ", \"max\": ");
+    json_vec3(f, r->hi);
+    cli_file_printf(f, "},\n    \"size_mm\": ");
+    {
+        ust_vec3 sz;
+        sz.x = r->hi.x - r->lo.x;
+        sz.y = r->hi.y - r->lo.y;
+        sz.z = r->hi.z - r->lo.z;
+        json_vec3(f, sz);
+    }
+    cli_file_printf(f, ",\n    \"area_true\": ");
     cli_json_real(f, (double)r->true_area);
     cli_file_printf(f, ",\n    \"area_polyhedral\": ");
     cli_json_real(f, (double)r->blank.area_3d);
@@ -540,14 +861,14 @@ static void json_part(const report *r, cli_file *f)
     cli_file_printf(f, "\n  }");
 }
 
-static void json_report(const report *r, cli_file *f)
+static void json_report(cli_env *env, const report *r, cli_file *f)
 {
     cli_vis_info info;
     int k;
     cli_file_printf(f, "{\n  \"unstamp\": ");
     cli_json_str(f, UST_VERSION_STRING);
     cli_file_printf(f, ",\n  \"part\": ");
-    json_part(r, f);
+    json_part(env, r, f);
     cli_file_printf(f, ",\n  \"blank\": ");
     cli_develop_json(f, &r->grid, &r->blank, &r->dstats);
     cli_file_printf(f, ",\n  \"strain\": ");
@@ -558,17 +879,24 @@ static void json_report(const report *r, cli_file *f)
     info.triangles = true;
     cli_visibility_json(f, &r->vis, &r->gmap, &info);
     cli_file_printf(f, ",\n  \"punch_direction\": ");
-    json_vec3(f, r->o.dev.direction);
+    json_vec3(f, r->o.da.opts.direction);
     cli_file_printf(f, ",\n  \"pictures\": [");
     for (k = 0; k < r->picture_count; k++) {
         cli_file_printf(f, "%s", k > 0 ? ", " : "");
         cli_json_str(f, r->pictures[k]);
     }
-    cli_file_printf(f, "],\n  \"verdict\": {\"stampable\": %s, \"formability\": ",
-                    r->vis.hemi.hemispherical ? "true" : "false");
+    cli_file_printf(f, "],\n  \"verdict\": {\"stampable\": %s, \"weakly_stampable\": %s, "
+                       "\"formability\": ",
+                    r->vis.hemi.hemispherical ? "true" : "false",
+                    r->vis.hemi.weakly ? "true" : "false");
     cli_json_str(f, cli_strain_verdict_word(&r->strain));
-    cli_file_printf(f, ", \"reliable\": %s}\n}\n",
+    cli_file_printf(f, ", \"reliable\": %s},\n  \"warnings\": [",
                     (!r->blank.fallback && r->blank.flipped_triangles == 0) ? "true" : "false");
+    for (k = 0; k < r->warning_count; k++) {
+        cli_file_printf(f, "%s\n    ", k > 0 ? "," : "");
+        cli_json_str(f, r->warnings[k]);
+    }
+    cli_file_printf(f, "%s]\n}\n", r->warning_count > 0 ? "\n  " : "");
 }
 
 /* ---- HTML ------------------------------------------------------------------------- */
@@ -587,47 +915,107 @@ static void html_escape(cli_file *f, const unsigned char *s, size_t n)
         case '&':
             cli_file_printf(f, "&amp;");
             break;
+        case '"':
+            cli_file_printf(f, "&quot;");
+            break;
         default:
             cli_file_write(f, &s[i], 1);
         }
     }
 }
 
+static void html_str(cli_file *f, const char *s)
+{
+    html_escape(f, (const unsigned char *)s, strlen(s));
+}
+
+static void html_row(cli_file *f, const char *head, const char *cls, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    cli_file_printf(f, "<tr><th>%s</th><td class=\"%s\">", head, cls);
+    html_str(f, buf);
+    cli_file_printf(f, "</td></tr>\n");
+}
+
 static void html_report(const report *r, const cli_file *txt, cli_file *f)
 {
+    const ust_vis_result *vr = &r->vis;
+    const ust_blank *b = &r->blank;
+    const char *word = cli_strain_verdict_word(&r->strain);
     int k;
     cli_file_printf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
                        "<title>unstamp report: ");
-    html_escape(f, (const unsigned char *)r->o.path, strlen(r->o.path));
+    html_str(f, r->o.path);
     cli_file_printf(f, "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em "
-                       "auto;color:#222}pre{background:#f4f4f4;padding:1em;overflow:auto}"
-                       "figure{display:inline-block;margin:0.5em;vertical-align:top;"
+                       "auto;padding:0 1em;color:#222}pre{background:#f4f4f4;padding:1em;"
+                       "overflow:auto}figure{display:inline-block;margin:0.5em;vertical-align:top;"
                        "max-width:520px}img{max-width:100%%;border:1px solid #ccc}"
-                       ".ok{color:#170}.bad{color:#b00}</style></head><body>\n");
-    cli_file_printf(f, "<h1>Press-forming report</h1>\n<p>Part <code>");
-    html_escape(f, (const unsigned char *)r->o.path, strlen(r->o.path));
-    cli_file_printf(f, "</code>. Stampable in one punch direction: <b class=\"%s\">%s</b>. "
-                       "Formability verdict: <b class=\"%s\">%s</b>.</p>\n",
-                    r->vis.hemi.hemispherical ? "ok" : "bad",
-                    r->vis.hemi.hemispherical ? "yes" : "no",
-                    strcmp(cli_strain_verdict_word(&r->strain), "ok") == 0 ? "ok" : "bad",
-                    cli_strain_verdict_word(&r->strain));
+                       "table.key{border-collapse:collapse}table.key th{text-align:left;"
+                       "padding:0.3em 1em 0.3em 0;vertical-align:top}table.key td{padding:0.3em "
+                       "0}.ok{color:#170}.bad{color:#b00;font-weight:bold}.warn{color:#a60}"
+                       "</style></head><body>\n");
+    cli_file_printf(f, "<h1>Press-forming report: <code>");
+    html_str(f, r->o.path);
+    cli_file_printf(f, "</code></h1>\n<table class=\"key\">\n");
+    if (vr->hemi.hemispherical) {
+        const ust_vec3 *dir = vr->has_best ? &vr->best.direction : &vr->hemi.direction;
+        html_row(f, "Stampable in one stroke", "ok",
+                 "yes: punch direction (%.4f, %.4f, %.4f), at least %.2f deg of draft",
+                 nz((double)dir->x, 4), nz((double)dir->y, 4), nz((double)dir->z, 4),
+                 vr->has_best ? (double)vr->best.min_draft_deg
+                              : (double)vr->hemi.direction_min_draft_deg);
+    } else {
+        html_row(f, "Stampable in one stroke", "bad", "%s",
+                 vr->hemi.weakly ? "only with zero draft (walls parallel to the punch)"
+                                 : "no: no single punch direction reaches the whole surface");
+    }
+    html_row(f, "Formability", strcmp(word, "ok") == 0 ? "ok" : "bad",
+             "%s: %s; worst triangle at %.0f%% of the forming limit (%s, t0 %.2f mm)", word,
+             verdict_words(r), 100.0 * (double)r->strain.verdict.worst_ratio, r->material.name,
+             (double)r->material.thickness_mm);
+    html_row(f, "Blank", "", "%.1f x %.1f mm, %.0f mm^2, material utilisation %.1f%%",
+             (double)(b->bbox_max.x - b->bbox_min.x), (double)(b->bbox_max.y - b->bbox_min.y),
+             (double)b->area_2d, 100.0 * (double)b->utilisation);
+    html_row(f, "Largest thinning", "", "%.1f%%; major strain up to %.3f",
+             100.0 * (double)r->strain.field.stats.thinning_max.value,
+             (double)r->strain.field.stats.major_max.value);
+    if (r->warning_count == 0) {
+        html_row(f, "Warnings", "ok", "none");
+    } else {
+        cli_file_printf(f, "<tr><th>Warnings</th><td class=\"warn\"><ul>\n");
+        for (k = 0; k < r->warning_count; k++) {
+            cli_file_printf(f, "<li>");
+            html_str(f, r->warnings[k]);
+            cli_file_printf(f, "</li>\n");
+        }
+        cli_file_printf(f, "</ul></td></tr>\n");
+    }
+    cli_file_printf(f, "</table>\n<h2>Pictures</h2>\n");
+    for (k = 0; k < r->picture_count; k++) {
+        cli_file_printf(f, "<figure><a href=\"%s\"><img src=\"%s\" alt=\"", r->pictures[k],
+                        r->pictures[k]);
+        html_str(f, r->captions[k]);
+        cli_file_printf(f, "\"></a><figcaption>");
+        html_str(f, r->captions[k]);
+        cli_file_printf(f, "</figcaption></figure>\n");
+    }
     cli_file_printf(f, "<h2>Summary</h2>\n<pre>");
     html_escape(f, txt->data, txt->len);
-    cli_file_printf(f, "</pre>\n<h2>Pictures</h2>\n");
-    for (k = 0; k < r->picture_count; k++) {
-        cli_file_printf(f, "<figure><img src=\"%s\" alt=\"%s\"><figcaption>%s</figcaption>"
-                           "</figure>\n",
-                        r->pictures[k], r->captions[k], r->captions[k]);
-    }
-    cli_file_printf(f, "<h2>Files</h2>\n<ul>\n<li><a href=\"report.json\">report.json</a>: "
-                       "every figure for machines</li>\n<li><a href=\"blank.dxf\">blank.dxf</a>, "
-                       "<a href=\"blank.svg\">blank.svg</a>, <a href=\"blank.igs\">blank.igs</a>:"
-                       " the blank outline (and grid in IGES and SVG)</li>\n"
+    cli_file_printf(f, "</pre>\n<h2>Files</h2>\n<ul>\n<li><a href=\"report.txt\">report.txt"
+                       "</a>: this summary as text</li>\n<li><a href=\"report.json\">"
+                       "report.json</a>: every figure for scripts</li>\n<li><a href=\"blank.dxf\">"
+                       "blank.dxf</a>, <a href=\"blank.svg\">blank.svg</a>, <a href=\"blank.igs\">"
+                       "blank.igs</a>: the blank outline for blanking and laser software, a "
+                       "browser and CAD (SVG and IGES with the mapped grid)</li>\n"
                        "<li><a href=\"strain.vtk\">strain.vtk</a>, <a href=\"strain_blank.vtk\">"
-                       "strain_blank.vtk</a>: strain fields for ParaView</li>\n"
-                       "<li><a href=\"vertices.csv\">vertices.csv</a>, <a href=\"triangles.csv\">"
-                       "triangles.csv</a>: per-vertex and per-triangle values</li>\n</ul>\n"
+                       "strain_blank.vtk</a>: strain fields on the part and the blank for "
+                       "ParaView</li>\n<li><a href=\"vertices.csv\">vertices.csv</a>, "
+                       "<a href=\"triangles.csv\">triangles.csv</a>: per grid vertex and per "
+                       "triangle values</li>\n</ul>\n"
                        "<p><small>The strain verdict is a geometric estimate from an area-"
                        "conserving blank, not a finite-element simulation. unstamp %s."
                        "</small></p>\n</body></html>\n", UST_VERSION_STRING);
@@ -635,30 +1023,44 @@ static void html_report(const report *r, const cli_file *txt, cli_file *f)
 
 /* ---- Files ------------------------------------------------------------------------ */
 
+static int stage_named(report *r, cli_file *f, const char *name, char *path, size_t cap)
+{
+    if (join(path, cap, r->o.outdir, name) != 0) {
+        cli_error("%s: output path too long", r->o.outdir);
+        return CLI_FAIL;
+    }
+    f->path = path;
+    return cli_outset_add(&r->set, f);
+}
+
 typedef ust_status (*blank_writer)(const ust_blank *b, ust_write_fn w, void *ctx);
 
-static int write_blank_file(const report *r, const char *name, blank_writer fn)
+static int stage_blank_file(report *r, const char *name, blank_writer fn)
 {
     char path[4096];
     cli_file f;
-    if (join(path, sizeof path, r->o.outdir, name) != 0) {
-        return CLI_FAIL;
-    }
-    cli_file_open(&f, path);
-    if (fn(&r->blank, cli_file_write, &f) != UST_OK) {
+    ust_status st;
+    cli_file_open(&f, name);
+    st = fn(&r->blank, cli_file_write, &f);
+    if (st != UST_OK) {
         cli_file_abort(&f);
-        cli_error("%s: cannot encode %s", r->o.outdir, name);
+        cli_error("%s/%s: cannot encode the blank: %s (its outline has %zu points, its area is "
+                  "%.6g mm^2 against %.6g on the part: the development failed; try another "
+                  "--grid)",
+                  r->o.outdir, name, ust_status_str(st), r->blank.outline_count,
+                  (double)r->blank.area_2d, (double)r->blank.area_3d);
         return CLI_FAIL;
     }
-    return cli_file_commit(&f);
+    return stage_named(r, &f, name, path, sizeof path);
 }
 
-static int write_vertices(const report *r, const char *path)
+static int stage_vertices(report *r)
 {
+    char path[4096];
     cli_file f;
     uint32_t i, j;
     const ust_grid *g = &r->grid;
-    cli_file_open(&f, path);
+    cli_file_open(&f, "vertices.csv");
     cli_file_printf(&f, "i,j,u,v,x,y,z,nx,ny,nz,blank_x,blank_y,major,minor,equivalent\n");
     for (i = 0; i < g->m; i++) {
         double u = (double)g->u0 + (double)(g->u1 - g->u0) * i / (double)(g->m - 1);
@@ -679,32 +1081,186 @@ static int write_vertices(const report *r, const char *path)
                             (double)r->strain.field.vequivalent[k]);
         }
     }
-    return cli_file_commit(&f);
+    return stage_named(r, &f, "vertices.csv", path, sizeof path);
 }
 
-static int make_dir(const char *dir)
+static int stage_triangles(report *r)
+{
+    char path[4096];
+    cli_file f;
+    ust_status st;
+    cli_file_open(&f, "triangles.csv");
+    st = ust_strain_write_csv(&r->grid, &r->strain.field, &r->strain.verdict, cli_file_write,
+                              &f);
+    if (st != UST_OK) {
+        cli_file_abort(&f);
+        cli_error("%s/triangles.csv: cannot write the CSV: %s", r->o.outdir, ust_status_str(st));
+        return CLI_FAIL;
+    }
+    return stage_named(r, &f, "triangles.csv", path, sizeof path);
+}
+
+static int stage_vtk(report *r, const char *name, const ust_vec2 *blank)
+{
+    char path[4096];
+    cli_file f;
+    ust_status st;
+    cli_file_open(&f, name);
+    st = ust_strain_write_vtk(&r->grid, blank, &r->strain.field, &r->strain.verdict,
+                              cli_file_write, &f);
+    if (st != UST_OK) {
+        cli_file_abort(&f);
+        cli_error("%s/%s: cannot write the VTK file: %s", r->o.outdir, name, ust_status_str(st));
+        return CLI_FAIL;
+    }
+    return stage_named(r, &f, name, path, sizeof path);
+}
+
+static int stage_files(cli_env *env, report *r)
+{
+    char path[4096];
+    cli_file f, txt;
+    ust_diag d;
+    ust_status st;
+    if (stage_blank_file(r, "blank.svg", ust_develop_write_svg) != 0 ||
+        stage_blank_file(r, "blank.dxf", ust_develop_write_dxf) != 0) {
+        return CLI_FAIL;
+    }
+    ust_diag_clear(&d);
+    cli_file_open(&f, "blank.igs");
+    st = ust_iges_write_blank(r->blank.outline, r->blank.outline_count, r->blank.pos, r->blank.m,
+                              r->blank.n, cli_file_write, &f, &env->scratch, &d);
+    if (st != UST_OK) {
+        cli_file_abort(&f);
+        if (d.msg[0] == '\0') {
+            ust_diag_set(&d, st, "cannot write the blank as IGES: %s", ust_status_str(st));
+        }
+        cli_error_diag("blank.igs", &d);
+        return CLI_FAIL;
+    }
+    if (stage_named(r, &f, "blank.igs", path, sizeof path) != 0 ||
+        stage_vtk(r, "strain.vtk", NULL) != 0 ||
+        stage_vtk(r, "strain_blank.vtk", r->blank.pos) != 0 || stage_triangles(r) != 0 ||
+        stage_vertices(r) != 0) {
+        return CLI_FAIL;
+    }
+    cli_file_open(&txt, "report.txt");
+    text_report(r, &txt);
+    cli_file_open(&f, "report.html");
+    html_report(r, &txt, &f);
+    if (stage_named(r, &f, "report.html", path, sizeof path) != 0) {
+        cli_file_abort(&txt);
+        return CLI_FAIL;
+    }
+    cli_file_open(&f, "report.json");
+    json_report(env, r, &f);
+    if (stage_named(r, &f, "report.json", path, sizeof path) != 0) {
+        cli_file_abort(&txt);
+        return CLI_FAIL;
+    }
+    if (!env->quiet) {
+        /* The summary on standard output too, once every file is in place. */
+        cli_file out;
+        cli_file_open(&out, "-");
+        cli_file_write(&out, txt.data, txt.len);
+        if (cli_outset_add(&r->set, &out) != 0) {
+            cli_file_abort(&txt);
+            return CLI_FAIL;
+        }
+    }
+    return stage_named(r, &txt, "report.txt", path, sizeof path);
+}
+
+/* Makes the output folder unless it exists; *made = 1 if this run made it. */
+static int make_dir(const char *dir, int *made)
 {
     struct stat st;
-    if (mkdir(dir, 0777) == 0) {
+    *made = 0;
+    if (stat(dir, &st) == 0) {
+        if (!S_ISDIR(st.st_mode)) {
+            cli_error("%s: cannot create the output folder: it exists and is not a folder", dir);
+            return CLI_FAIL;
+        }
         return 0;
     }
-    if (errno == EEXIST && stat(dir, &st) == 0 && S_ISDIR(st.st_mode)) {
-        return 0;
+    if (mkdir(dir, 0777) != 0) {
+        cli_error("%s: cannot create the output folder: %s", dir, strerror(errno));
+        return CLI_FAIL;
     }
-    cli_error("%s: cannot create the output folder: %s", dir, strerror(errno));
-    return CLI_FAIL;
+    *made = 1;
+    return 0;
 }
 
 /* ---- The command ------------------------------------------------------------------ */
 
+static int run(cli_env *env, report *r)
+{
+    ust_diag d;
+    uint64_t t0;
+    ust_diag_clear(&d);
+
+    cli_progress(env, "report: reading %s", r->o.path);
+    if (cli_load_part(env, r->o.path, r->o.da.surface_de, r->o.no_transform, &r->part) != 0) {
+        return stage_fail(r->o.path, "read");
+    }
+    cli_progress(env, "report: surface DE %u: %s", (unsigned)r->part.de, r->part.why);
+
+    t0 = ust_port_ticks();
+    if (cli_tessellate(env, &r->part, r->o.da.grid_m, r->o.da.grid_n, 1, &r->grid) != 0) {
+        return stage_fail(r->o.path, "tessellate");
+    }
+    ust_grid_bbox(&r->grid, &r->lo, &r->hi);
+    {
+        ust_real err = 0;
+        if (ust_nurbs_area(&r->part.surface, UST_R(1e-10), 12, &r->true_area, &err, &d) !=
+            UST_OK) {
+            r->true_area = 0;
+        }
+    }
+    r->ms_tessellate = cli_ms_since(t0);
+
+    cli_progress(env, "report: developing the blank (%s, %ld x %ld)",
+                 ust_develop_method_name(r->o.da.opts.method), r->o.da.grid_m, r->o.da.grid_n);
+    if (cli_develop_run(env, &r->o.da, &r->grid, &r->blank, &r->dstats) != 0) {
+        return stage_fail(r->o.path, "develop");
+    }
+
+    cli_progress(env, "report: strains and formability (%s)", r->material.name);
+    if (cli_strain_run(env, r->o.path, &r->grid, r->blank.pos, &r->material, r->o.strain.margin,
+                       &r->strain) != 0) {
+        return stage_fail(r->o.path, "strain");
+    }
+
+    cli_progress(env, "report: visibility");
+    {
+        ust_vis_opts vo;
+        ust_vis_opts_default(&vo);
+        vo.direction = r->o.da.opts.direction;
+        vo.min_draft_deg = (ust_real)r->o.min_draft;
+        if (cli_visibility_grid(env, r->o.path, &r->grid,
+                                r->o.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD, &vo, &r->gmap,
+                                &r->vis) != 0) {
+            return stage_fail(r->o.path, "visibility");
+        }
+    }
+    find_warnings(r);
+
+    cli_progress(env, "report: pictures into %s", r->o.outdir);
+    if (pictures(env, r) != 0 || (r->o.frames > 0 && forming_gif(env, r) != 0)) {
+        return stage_fail(r->o.path, "pictures");
+    }
+
+    cli_progress(env, "report: files");
+    if (stage_files(env, r) != 0) {
+        return stage_fail(r->o.path, "files");
+    }
+    return CLI_OK;
+}
+
 int cli_cmd_report(cli_env *env, int argc, char **argv)
 {
     static report r;
-    int rc;
-    uint64_t t0;
-    ust_diag d;
-    char path[4096];
-    cli_file txt, f;
+    int rc, made = 0;
     memset(&r, 0, sizeof r);
     rc = parse(argc, argv, &r.o);
     if (rc != 0) {
@@ -713,133 +1269,34 @@ int cli_cmd_report(cli_env *env, int argc, char **argv)
     if (cli_strain_material("report", &r.o.strain, &r.material) != 0) {
         return CLI_USAGE;
     }
-    if (make_dir(r.o.outdir) != 0) {
+    {
+        /* Refuse a margin the curve cannot take before the expensive part. */
+        ust_flc flc;
+        ust_diag d;
+        ust_diag_clear(&d);
+        if (ust_flc_init(&r.material, (ust_real)r.o.strain.margin, &flc, &d) != UST_OK) {
+            return cli_usage_error("report", "%s", d.msg);
+        }
+    }
+    if (make_dir(r.o.outdir, &made) != 0) {
         return CLI_FAIL;
     }
-    ust_diag_clear(&d);
-
-    cli_progress(env, "report: reading %s", r.o.path);
-    if (cli_load_part(env, r.o.path, r.o.da.surface_de, r.o.no_transform, &r.part) != 0) {
-        return stage_fail(r.o.path, "read");
-    }
-    cli_progress(env, "report: surface DE %u: %s", (unsigned)r.part.de, r.part.why);
-
-    t0 = ust_port_ticks();
-    if (cli_tessellate(env, &r.part, r.o.m, r.o.n, 1, &r.grid) != 0) {
-        return stage_fail(r.o.path, "tessellate");
-    }
-    {
-        ust_real err = 0;
-        if (ust_nurbs_area(&r.part.surface, UST_R(1e-10), 12, &r.true_area, &err, &d) != UST_OK) {
-            r.true_area = 0;
+    cli_outset_init(&r.set);
+    rc = run(env, &r);
+    if (rc == CLI_OK) {
+        rc = cli_outset_commit(&r.set);
+        if (rc != CLI_OK) {
+            (void)stage_fail(r.o.path, "files");
         }
+    } else {
+        cli_outset_abort(&r.set);
     }
-    r.ms_tessellate = cli_ms_since(t0);
-
-    cli_progress(env, "report: developing the blank (%s, %ld x %ld)",
-                 ust_develop_method_name(r.o.dev.method), r.o.m, r.o.n);
-    r.o.da.input = r.o.path;
-    if (cli_develop_run(env, &r.o.da, &r.grid, &r.blank, &r.dstats) != 0) {
-        return stage_fail(r.o.path, "develop");
-    }
-    r.ms_develop = r.dstats.time_ms;
-
-    cli_progress(env, "report: strains and formability (%s)", r.material.name);
-    t0 = ust_port_ticks();
-    if (cli_strain_run(env, r.o.path, &r.grid, r.blank.pos, &r.material, r.o.strain.margin,
-                       &r.strain) != 0) {
-        return stage_fail(r.o.path, "strain");
-    }
-    r.ms_strain = cli_ms_since(t0);
-
-    cli_progress(env, "report: visibility");
-    t0 = ust_port_ticks();
-    {
-        ust_vis_opts vo;
-        (void)d;
-        ust_vis_opts_default(&vo);
-        vo.direction = r.o.dev.direction;
-        vo.min_draft_deg = (ust_real)r.o.min_draft;
-        if (cli_visibility_grid(env, r.o.path, &r.grid, r.o.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD, &vo,
-                                &r.gmap, &r.vis) != 0) {
-            return stage_fail(r.o.path, "visibility");
+    if (rc != CLI_OK) {
+        if (made) {
+            (void)rmdir(r.o.outdir); /* the folder this run made, now empty */
         }
+        return rc;
     }
-    r.ms_visibility = cli_ms_since(t0);
-
-    cli_progress(env, "report: pictures into %s", r.o.outdir);
-    t0 = ust_port_ticks();
-    if (pictures(env, &r) != 0 || (r.o.frames > 0 && forming_gif(env, &r) != 0)) {
-        return stage_fail(r.o.path, "pictures");
-    }
-    r.ms_pictures = cli_ms_since(t0);
-
-    cli_progress(env, "report: files");
-    if (write_blank_file(&r, "blank.svg", ust_develop_write_svg) != 0 ||
-        write_blank_file(&r, "blank.dxf", ust_develop_write_dxf) != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-    if (join(path, sizeof path, r.o.outdir, "blank.igs") != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-    cli_file_open(&f, path);
-    if (ust_iges_write_blank(r.blank.outline, r.blank.outline_count, r.blank.pos, r.blank.m,
-                             r.blank.n, cli_file_write, &f, &env->scratch, &d) != UST_OK) {
-        cli_file_abort(&f);
-        cli_error_diag(path, &d);
-        return stage_fail(r.o.path, "files");
-    }
-    if (cli_file_commit(&f) != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-    if (join(path, sizeof path, r.o.outdir, "strain.vtk") != 0 ||
-        cli_strain_write_vtk(path, &r.grid, r.blank.pos, &r.strain) != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-    if (join(path, sizeof path, r.o.outdir, "triangles.csv") != 0 ||
-        cli_strain_write_csv(path, &r.grid, &r.strain) != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-    if (join(path, sizeof path, r.o.outdir, "vertices.csv") != 0 ||
-        write_vertices(&r, path) != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-
-    cli_file_open(&txt, "report.txt");
-    text_report(&r, &txt);
-    if (join(path, sizeof path, r.o.outdir, "report.html") != 0) {
-        cli_file_abort(&txt);
-        return stage_fail(r.o.path, "files");
-    }
-    cli_file_open(&f, path);
-    html_report(&r, &txt, &f);
-    if (cli_file_commit(&f) != 0) {
-        cli_file_abort(&txt);
-        return stage_fail(r.o.path, "files");
-    }
-    if (join(path, sizeof path, r.o.outdir, "report.json") != 0) {
-        cli_file_abort(&txt);
-        return stage_fail(r.o.path, "files");
-    }
-    cli_file_open(&f, path);
-    json_report(&r, &f);
-    if (cli_file_commit(&f) != 0) {
-        cli_file_abort(&txt);
-        return stage_fail(r.o.path, "files");
-    }
-    if (join(path, sizeof path, r.o.outdir, "report.txt") != 0) {
-        cli_file_abort(&txt);
-        return stage_fail(r.o.path, "files");
-    }
-    txt.path = path;
-    if (cli_file_commit(&txt) != 0) {
-        return stage_fail(r.o.path, "files");
-    }
-    if (!env->quiet) {
-        cli_file_open(&f, "-");
-        text_report(&r, &f);
-        (void)cli_file_commit(&f);
-        cli_progress(env, "report: written to %s/report.html", r.o.outdir);
-    }
+    cli_progress(env, "report: written to %s/report.html", r.o.outdir);
     return CLI_OK;
 }
