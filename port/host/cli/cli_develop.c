@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli_develop.h"
+#include "cli_outset.h"
 
 void cli_develop_args_init(cli_develop_args *a)
 {
@@ -23,6 +24,10 @@ int cli_develop_parse_opt(int argc, char **argv, int *i, cli_develop_args *a)
     int r;
     if (cli_flag(argv, *i, "--json")) {
         a->json = 1;
+        return 1;
+    }
+    if (cli_flag(argv, *i, "--no-transform")) {
+        a->no_transform = 1;
         return 1;
     }
     if ((r = cli_opt_long(argc, argv, i, "--surface", &de)) != 0) {
@@ -87,22 +92,61 @@ int cli_develop_parse_opt(int argc, char **argv, int *i, cli_develop_args *a)
     return 0;
 }
 
-void cli_develop_help(FILE *f)
+void cli_develop_help(FILE *f, int outputs)
 {
     fprintf(f,
             "  --surface DE       develop the surface of directory entry DE (default: the\n"
-            "                     largest entity 128)\n"
-            "  --grid MxN         tessellation grid (default 100x100)\n"
+            "                     largest usable entity 128, 143 or 144)\n"
+            "  --grid MxN         tessellation grid (default 100x100; 2..4000 a side)\n"
+            "  --no-transform     ignore the entity 124 transformation of the surface\n"
             "  --grid-file F      develop the text grid F instead of an IGES file: first\n"
             "                     line 'M N', then M*N lines 'x y z', row-major, i slowest\n"
+            "                     ('-' is standard input)\n"
             "  --method M         robust (default) or thesis (the thesis's marching algorithm)\n"
             "  --epsilon E        thesis method: common-normal condition number (default 0.3)\n"
-            "  --direction x,y,z  punch direction (default 0,0,1: the blank plane is XY)\n"
-            "  --json             print the results as one JSON object\n"
-            "  --svg F            write the blank (outline, mapped grid, start points) as SVG\n"
-            "  --dxf F            write the outline as a DXF R12 closed polyline\n"
-            "  --csv F            write the blank position of every grid vertex (i,j,x,y)\n"
-            "  --iges F           write the outline as an IGES curve\n");
+            "  --direction x,y,z  punch direction (default 0,0,1: the blank plane is XY)\n");
+    if (outputs) {
+        fprintf(f,
+                "  --json             print the results as one JSON object\n"
+                "  --svg F            write the blank (outline, mapped grid, start points) as "
+                "SVG\n"
+                "  --dxf F            write the outline as a DXF R12 closed polyline\n"
+                "  --csv F            write the blank position of every grid vertex (i,j,x,y)\n"
+                "  --iges F           write the outline (and the mapped grid) as IGES curves\n"
+                "                     (F '-' is standard output, for one of them; the report\n"
+                "                     then goes to standard error)\n");
+    }
+}
+
+int cli_develop_check_outputs(const char *cmd, const cli_develop_args *a, int json_stdout)
+{
+    const char *files[4];
+    const char *names[4] = {"--svg", "--dxf", "--csv", "--iges"};
+    int k, q, std = json_stdout;
+    files[0] = a->svg;
+    files[1] = a->dxf;
+    files[2] = a->csv;
+    files[3] = a->iges;
+    for (k = 0; k < 4; k++) {
+        if (files[k] == NULL) {
+            continue;
+        }
+        if (files[k][0] == '\0') {
+            return cli_usage_error(cmd, "%s needs a file name", names[k]);
+        }
+        if (strcmp(files[k], "-") == 0 && ++std > 1) {
+            return cli_usage_error(cmd, "only one output can go to standard output "
+                                        "(%s -%s)", names[k], json_stdout ? " and --json" : "");
+        }
+        for (q = 0; q < k; q++) {
+            if (files[q] != NULL && strcmp(files[q], "-") != 0 &&
+                strcmp(files[q], files[k]) == 0) {
+                return cli_usage_error(cmd, "%s and %s name the same file '%s'", names[q],
+                                       names[k], files[k]);
+            }
+        }
+    }
+    return 0;
 }
 
 /* ---- Grid file ------------------------------------------------------------------------ */
@@ -230,7 +274,7 @@ int cli_develop_load(cli_env *env, const cli_develop_args *a, const char *igs, u
         cli_error("no input: give FILE.igs or --grid-file F");
         return CLI_FAIL;
     }
-    if (cli_load_part(env, igs, a->surface_de, 0, &part) != 0) {
+    if (cli_load_part(env, igs, a->surface_de, a->no_transform, &part) != 0) {
         return CLI_FAIL;
     }
     return cli_tessellate(env, &part, a->grid_m, a->grid_n, 1, g);
@@ -404,7 +448,7 @@ void cli_develop_report(cli_file *f, const ust_grid *g, const ust_blank *b,
 
 /* ---- Output files ------------------------------------------------------------------------ */
 
-static int write_one(const char *path, const char *what, const ust_blank *b,
+static int stage_one(cli_outset *set, const char *path, const char *what, const ust_blank *b,
                      ust_status (*fn)(const ust_blank *, ust_write_fn, void *))
 {
     cli_file f;
@@ -416,19 +460,19 @@ static int write_one(const char *path, const char *what, const ust_blank *b,
         cli_error("%s: cannot write the %s: %s", path, what, ust_status_str(s));
         return CLI_FAIL;
     }
-    return cli_file_commit(&f);
+    return cli_outset_add(set, &f);
 }
 
-int cli_develop_outputs(cli_env *env, const cli_develop_args *a, const ust_blank *b)
+static int stage_all(cli_env *env, cli_outset *set, const cli_develop_args *a,
+                     const ust_blank *b)
 {
-    (void)env;
-    if (a->svg != NULL && write_one(a->svg, "SVG", b, ust_develop_write_svg) != 0) {
+    if (a->svg != NULL && stage_one(set, a->svg, "SVG", b, ust_develop_write_svg) != 0) {
         return CLI_FAIL;
     }
-    if (a->dxf != NULL && write_one(a->dxf, "DXF", b, ust_develop_write_dxf) != 0) {
+    if (a->dxf != NULL && stage_one(set, a->dxf, "DXF", b, ust_develop_write_dxf) != 0) {
         return CLI_FAIL;
     }
-    if (a->csv != NULL && write_one(a->csv, "CSV", b, ust_develop_write_csv) != 0) {
+    if (a->csv != NULL && stage_one(set, a->csv, "CSV", b, ust_develop_write_csv) != 0) {
         return CLI_FAIL;
     }
     if (a->iges != NULL) {
@@ -443,12 +487,29 @@ int cli_develop_outputs(cli_env *env, const cli_develop_args *a, const ust_blank
         ust_arena_restore(&env->scratch, mk);
         if (s != UST_OK) {
             cli_file_abort(&f);
+            if (d.msg[0] == '\0') {
+                ust_diag_set(&d, s, "cannot write the IGES blank: %s", ust_status_str(s));
+            }
             cli_error_diag(a->iges, &d);
             return CLI_FAIL;
         }
-        if (cli_file_commit(&f) != 0) {
+        if (cli_outset_add(set, &f) != 0) {
             return CLI_FAIL;
         }
     }
     return 0;
+}
+
+int cli_develop_outputs(cli_env *env, const cli_develop_args *a, const ust_blank *b)
+{
+    cli_outset set;
+    if (a->svg == NULL && a->dxf == NULL && a->csv == NULL && a->iges == NULL) {
+        return 0;
+    }
+    cli_outset_init(&set);
+    if (stage_all(env, &set, a, b) != 0) {
+        cli_outset_abort(&set);
+        return CLI_FAIL;
+    }
+    return cli_outset_commit(&set);
 }

@@ -13,6 +13,7 @@ typedef struct cli_develop_args {
     ust_develop_opts opts;  /* --method, --epsilon, --direction */
     long grid_m, grid_n;    /* --grid MxN (IGES input); default 100 x 100 */
     long surface_de;        /* --surface DE; 0 = the largest surface */
+    int no_transform;       /* --no-transform: ignore entity 124 transformations */
     const char *grid_file;  /* --grid-file F instead of an IGES file */
     const char *svg, *dxf, *csv, *iges; /* output files ("-" = standard output) */
     int json;               /* --json */
@@ -22,13 +23,19 @@ typedef struct cli_develop_args {
 void cli_develop_args_init(cli_develop_args *a);
 
 /* Parses one development option at argv[*i] (any of --surface, --grid, --grid-file,
- * --method, --epsilon, --direction, --svg, --dxf, --csv, --iges, --json). Returns 1 if it
+ * --no-transform, --method, --epsilon, --direction, --svg, --dxf, --csv, --iges, --json).
+ * Returns 1 if it
  * matched (advancing *i past its value), 0 if argv[*i] is not one of them, -1 on a bad
  * value (error printed). */
 int cli_develop_parse_opt(int argc, char **argv, int *i, cli_develop_args *a);
 
-/* The help lines of those options (for a command's --help). */
-void cli_develop_help(FILE *f);
+/* The help lines of those options (for a command's --help): the input and method options,
+ * then, with `outputs`, --json and the blank files. */
+void cli_develop_help(FILE *f, int outputs);
+
+/* Checks the outputs of `a` for command `cmd`: at most one of them (or --json when
+ * json_stdout) on standard output, no file named twice. 0 or CLI_USAGE (printed). */
+int cli_develop_check_outputs(const char *cmd, const cli_develop_args *a, int json_stdout);
 
 /* Reads a text grid: first line "M N", then M*N lines "x y z" (row-major, i slowest);
  * blank lines and lines starting with '#' are ignored. The points go into env->out.
@@ -61,8 +68,10 @@ void cli_develop_json(cli_file *f, const ust_grid *g, const ust_blank *b,
 void cli_develop_report(cli_file *f, const ust_grid *g, const ust_blank *b,
                         const cli_develop_stats *st);
 
-/* Writes the --svg, --dxf, --csv and --iges files of `a` (each atomically). Returns 0 or
- * CLI_FAIL (error printed; files already written stay). */
+/* Writes the --svg, --dxf, --csv and --iges files of `a` all together: each is staged as
+ * NAME.tmp and all are renamed at the end (standard output last), so a failure leaves
+ * none of them and every existing file as it was. Returns 0 or CLI_FAIL (error
+ * printed). */
 int cli_develop_outputs(cli_env *env, const cli_develop_args *a, const ust_blank *b);
 
 #endif /* UST_CLI_DEVELOP_H */

@@ -315,7 +315,8 @@ void cli_strain_json(cli_file *f, const cli_strain_result *r, int indent)
 
 /* ---- Files --------------------------------------------------------------------------- */
 
-int cli_strain_write_csv(const char *path, const ust_grid *g, const cli_strain_result *r)
+int cli_strain_stage_csv(cli_outset *set, const char *path, const ust_grid *g,
+                         const cli_strain_result *r)
 {
     cli_file cf;
     ust_status st;
@@ -326,7 +327,7 @@ int cli_strain_write_csv(const char *path, const ust_grid *g, const cli_strain_r
         cli_error("%s: cannot write the CSV: %s", path, ust_status_str(st));
         return CLI_FAIL;
     }
-    return cli_file_commit(&cf);
+    return cli_outset_add(set, &cf);
 }
 
 int cli_strain_blank_path(const char *path, char *buf, size_t cap)
@@ -348,46 +349,33 @@ int cli_strain_blank_path(const char *path, char *buf, size_t cap)
     return 0;
 }
 
-static int write_vtk_one(const char *path, const ust_grid *g, const ust_vec2 *blank,
-                         const cli_strain_result *r, cli_file *cf)
+static int stage_vtk_one(cli_outset *set, const char *path, const ust_grid *g,
+                         const ust_vec2 *blank, const cli_strain_result *r)
 {
+    cli_file cf;
     ust_status st;
-    cli_file_open(cf, path);
-    st = ust_strain_write_vtk(g, blank, &r->field, &r->verdict, cli_file_write, cf);
+    cli_file_open(&cf, path);
+    st = ust_strain_write_vtk(g, blank, &r->field, &r->verdict, cli_file_write, &cf);
     if (st != UST_OK) {
-        cli_file_abort(cf);
+        cli_file_abort(&cf);
         cli_error("%s: cannot write the VTK file: %s", path, ust_status_str(st));
         return CLI_FAIL;
     }
-    return 0;
+    return cli_outset_add(set, &cf);
 }
 
-int cli_strain_write_vtk(const char *path, const ust_grid *g, const ust_vec2 *blank,
-                         const cli_strain_result *r)
+int cli_strain_stage_vtk(cli_outset *set, const char *path, const ust_grid *g,
+                         const ust_vec2 *blank, const cli_strain_result *r)
 {
     char bpath[4096];
-    cli_file part, bl;
     if (cli_strain_blank_path(path, bpath, sizeof bpath) != 0) {
         cli_error("%s: path too long", path);
         return CLI_FAIL;
     }
-    /* Both files are built in memory first, so a failure leaves neither behind. */
-    if (write_vtk_one(path, g, NULL, r, &part) != 0) {
+    if (stage_vtk_one(set, path, g, NULL, r) != 0) {
         return CLI_FAIL;
     }
-    if (write_vtk_one(bpath, g, blank, r, &bl) != 0) {
-        cli_file_abort(&part);
-        return CLI_FAIL;
-    }
-    if (cli_file_commit(&part) != 0) {
-        cli_file_abort(&bl);
-        return CLI_FAIL;
-    }
-    if (cli_file_commit(&bl) != 0) {
-        remove(path);
-        return CLI_FAIL;
-    }
-    return 0;
+    return stage_vtk_one(set, bpath, g, blank, r);
 }
 
 /* ---- Text summary -------------------------------------------------------------------- */

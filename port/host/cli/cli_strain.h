@@ -5,6 +5,7 @@
 #define UST_CLI_STRAIN_H
 
 #include "cli.h"
+#include "cli_outset.h"
 
 /* Material and curve options as given on the command line. */
 typedef struct cli_strain_opts {
@@ -50,15 +51,17 @@ int cli_strain_run(cli_env *env, const char *path, const ust_grid *g, const ust_
  * README section "Strains and the formability verdict". */
 void cli_strain_json(cli_file *f, const cli_strain_result *r, int indent);
 
-/* Writes the per-triangle CSV to `path` ("-" is standard output). 0 or CLI_FAIL. */
-int cli_strain_write_csv(const char *path, const ust_grid *g, const cli_strain_result *r);
-
-/* Writes the part to `path` and the blank to `path` with "_blank" inserted before the
- * extension (part.vtk -> part_blank.vtk). 0 or CLI_FAIL (nothing is left half-written). */
-int cli_strain_write_vtk(const char *path, const ust_grid *g, const ust_vec2 *blank,
+/* Stages the per-triangle CSV for `path` ("-" is standard output) in output set `set`
+ * (cli_outset.h: renamed with the others at commit). 0 or CLI_FAIL (printed). */
+int cli_strain_stage_csv(cli_outset *set, const char *path, const ust_grid *g,
                          const cli_strain_result *r);
 
-/* The blank file name of cli_strain_write_vtk into buf (cap bytes). 0, or -1 if too long. */
+/* Stages the VTK files: the part for `path` and the blank for `path` with "_blank" before
+ * the extension (part.vtk -> part_blank.vtk). 0 or CLI_FAIL (printed). */
+int cli_strain_stage_vtk(cli_outset *set, const char *path, const ust_grid *g,
+                         const ust_vec2 *blank, const cli_strain_result *r);
+
+/* The blank file name of cli_strain_stage_vtk into buf (cap bytes). 0, or -1 if too long. */
 int cli_strain_blank_path(const char *path, char *buf, size_t cap);
 
 /* Prints the human-readable summary (Table 2, zones, verdict). */

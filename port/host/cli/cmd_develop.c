@@ -12,8 +12,11 @@ static void help(FILE *f)
                "its area (the constant area transformation) and prints the Table 1 report:\n"
                "3D and 2D area, their difference, time, start points and cases.\n\n"
                "options:\n");
-    cli_develop_help(f);
-    fprintf(f, "\nexit status: 0 success, 1 failure of the input or computation, 2 usage\n");
+    cli_develop_help(f, 1);
+    fprintf(f, "\nEvery file is staged as F.tmp and all are renamed together at the end: a run\n"
+               "that fails leaves none of them, and existing files keep their content.\n"
+               "\nexit status: 0 success, 1 failure of the input or computation, 2 wrong "
+               "usage\n");
 }
 
 int cli_cmd_develop(cli_env *env, int argc, char **argv)
@@ -53,6 +56,13 @@ int cli_cmd_develop(cli_env *env, int argc, char **argv)
     }
     if (input != NULL && a.grid_file != NULL) {
         return cli_usage_error("develop", "give FILE.igs or --grid-file F, not both");
+    }
+    if (a.grid_file != NULL && a.no_transform) {
+        return cli_usage_error("develop", "--no-transform applies to IGES input, not to "
+                                          "--grid-file");
+    }
+    if (cli_develop_check_outputs("develop", &a, a.json) != 0) {
+        return CLI_USAGE;
     }
     if (cli_develop_load(env, &a, input, &g) != 0) {
         return CLI_FAIL;

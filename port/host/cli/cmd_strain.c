@@ -20,14 +20,18 @@ static void usage(FILE *f)
             "blank, not a finite-element forming simulation.\n\n"
             "develop options (as unstamp develop; --grid default %dx%d):\n",
             DEFAULT_GRID, DEFAULT_GRID);
-    cli_develop_help(f);
-    fprintf(f, "  --no-transform   ignore entity 124 transformations\n\n");
+    cli_develop_help(f, 0);
+    fprintf(f, "\n");
     cli_strain_help(f);
     fprintf(f, "\noutput:\n"
                "  --json           the result as JSON on standard output (else a summary)\n"
                "  --csv F          one row per triangle ('-' = standard output)\n"
                "  --vtk F          VTK POLYDATA of the part to F and of the blank to F with\n"
-               "                   _blank before the extension (part.vtk, part_blank.vtk)\n");
+               "                   _blank before the extension (part.vtk, part_blank.vtk)\n"
+               "The files are staged as F.tmp and renamed together at the end: a run that\n"
+               "fails leaves none of them, and existing files keep their content.\n\n"
+               "exit status: 0 success, 1 failure of the input or computation, 2 wrong "
+               "usage\n");
 }
 
 int cli_cmd_strain(cli_env *env, int argc, char **argv)
@@ -94,6 +98,19 @@ int cli_cmd_strain(cli_env *env, int argc, char **argv)
     if (csv != NULL && strcmp(csv, "-") == 0 && json) {
         return cli_usage_error("strain", "--csv - and --json both want standard output");
     }
+    if (csv != NULL && csv[0] == '\0') {
+        return cli_usage_error("strain", "--csv needs a file name");
+    }
+    if (vtk != NULL && vtk[0] == '\0') {
+        return cli_usage_error("strain", "--vtk needs a file name");
+    }
+    if (csv != NULL && vtk != NULL) {
+        char bpath[4096];
+        if (strcmp(csv, vtk) == 0 || (cli_strain_blank_path(vtk, bpath, sizeof bpath) == 0 &&
+                                      strcmp(csv, bpath) == 0)) {
+            return cli_usage_error("strain", "--csv and --vtk name the same file '%s'", csv);
+        }
+    }
     if ((rc = cli_strain_material("strain", &so, &mat)) != 0) {
         return rc;
     }
@@ -129,15 +146,18 @@ int cli_cmd_strain(cli_env *env, int argc, char **argv)
     if ((rc = cli_strain_run(env, path, &grid, blank.pos, &mat, so.margin, &res)) != 0) {
         return rc;
     }
-    if (csv != NULL && cli_strain_write_csv(csv, &grid, &res) != 0) {
-        return CLI_FAIL;
-    }
-    if (vtk != NULL && cli_strain_write_vtk(vtk, &grid, blank.pos, &res) != 0) {
-        /* A failed run leaves none of its outputs behind. */
-        if (csv != NULL && strcmp(csv, "-") != 0) {
-            remove(csv);
+    if (csv != NULL || vtk != NULL) {
+        cli_outset set;
+        cli_outset_init(&set);
+        if ((csv != NULL && cli_strain_stage_csv(&set, csv, &grid, &res) != 0) ||
+            (vtk != NULL && cli_strain_stage_vtk(&set, vtk, &grid, blank.pos, &res) != 0)) {
+            /* A failed run leaves none of its outputs behind. */
+            cli_outset_abort(&set);
+            return CLI_FAIL;
         }
-        return CLI_FAIL;
+        if (cli_outset_commit(&set) != 0) {
+            return CLI_FAIL;
+        }
     }
     if (json) {
         cli_file out;
