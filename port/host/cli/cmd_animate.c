@@ -114,7 +114,20 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
     cli_anim_opts ao;
     frame_ctx fctx;
     cli_view_opts_default(&vo);
+    int dashdash = 0;
     for (i = 1; i < argc; i++) {
+        if (!dashdash && cli_flag(argv, i, "--")) {
+            dashdash = 1; /* the end of the options: what follows is a file name */
+            continue;
+        }
+        if (dashdash) {
+            if (path != NULL) {
+                return cli_usage_error("animate", "one input file only ('%s' and '%s')", path,
+                                       argv[i]);
+            }
+            path = argv[i];
+            continue;
+        }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
             usage(stdout);
             return CLI_OK;

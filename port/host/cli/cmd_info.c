@@ -340,7 +340,20 @@ int cli_cmd_info(cli_env *env, int argc, char **argv)
     long def;
     uint32_t k;
     ust_status st;
+    int dashdash = 0;
     for (i = 1; i < argc; i++) {
+        if (!dashdash && cli_flag(argv, i, "--")) {
+            dashdash = 1; /* the end of the options: what follows is a file name */
+            continue;
+        }
+        if (dashdash) {
+            if (path != NULL) {
+                return cli_usage_error("info", "one input file only ('%s' and '%s')", path,
+                                       argv[i]);
+            }
+            path = argv[i];
+            continue;
+        }
         int r;
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
             fputs(usage, stdout);

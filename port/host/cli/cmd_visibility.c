@@ -302,7 +302,20 @@ int cli_cmd_visibility(cli_env *env, int argc, char **argv)
     ust_vis_result res;
     ust_gmap gm;
     cli_vis_info info;
+    int dashdash = 0;
     for (i = 1; i < argc; i++) {
+        if (!dashdash && cli_flag(argv, i, "--")) {
+            dashdash = 1; /* the end of the options: what follows is a file name */
+            continue;
+        }
+        if (dashdash) {
+            if (file != NULL) {
+                return cli_usage_error("visibility", "one input file only ('%s' and '%s')", file,
+                                       argv[i]);
+            }
+            file = argv[i];
+            continue;
+        }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
             usage(stdout);
             return CLI_OK;
