@@ -444,6 +444,20 @@ static const ust_iges_surface_info *chosen_info(const report *r)
     return doc != NULL ? ust_iges_surface_find(doc, r->part.de) : NULL;
 }
 
+/* Drafts this close to zero (degrees) are walls parallel to the punch: the tessellated
+ * normals of an exactly vertical wall come out with z of either sign at the level of
+ * rounding (a revolved cup's wall at -6e-13 deg), which the exact hemisphere test then
+ * counts as undercuts. */
+#define ZERO_DRAFT_DEG 1e-6
+
+/* 1 if no direction gives every triangle a positive draft but, within rounding, some
+ * direction (the given one, or the weakly feasible one) grazes every triangle. */
+static int zero_draft_only(const ust_vis_result *v)
+{
+    return !v->hemi.hemispherical &&
+           (v->hemi.weakly || (double)v->given.min_draft_deg > -ZERO_DRAFT_DEG);
+}
+
 /* What makes the figures unreliable, or the part hard to stamp, in plain words. */
 static void find_warnings(report *r)
 {
@@ -486,9 +500,10 @@ static void find_warnings(report *r)
                 "not the trimmed face", (unsigned)si->de);
     }
     if (!v->hemi.hemispherical) {
-        if (v->hemi.weakly) {
+        if (zero_draft_only(v)) {
             warn(r, "no punch direction gives every triangle a positive draft: at best walls "
-                    "are parallel to the punch (0 deg draft); the part needs draft to release");
+                    "are parallel to the punch (0 deg draft, within rounding); the part needs "
+                    "draft to release from the die");
         } else {
             warn(r, "the normals do not lie in one hemisphere: no single punch direction "
                     "stamps this part (it has undercuts: a cam, a second operation or a "
@@ -503,9 +518,12 @@ static void find_warnings(report *r)
                  (double)v->given.direction.z, v->given.undercut_count,
                  (double)v->given.undercut_area);
         } else {
-            warn(r, "%zu triangles (%.1f mm^2) have no draft (draft <= 0) along the punch "
+            warn(r, "%zu triangles (%.1f mm^2) have no draft (draft <= 0%s) along the punch "
                     "direction (%.4g, %.4g, %.4g)",
                  v->given.undercut_count, (double)v->given.undercut_area,
+                 (double)v->given.min_draft_deg > -ZERO_DRAFT_DEG
+                     ? ", all of it 0 within rounding: walls parallel to the punch"
+                     : "",
                  (double)v->given.direction.x, (double)v->given.direction.y,
                  (double)v->given.direction.z);
         }
@@ -602,6 +620,67 @@ static void text_surfaces(const report *r, cli_file *f)
     }
 }
 
+/* Text after `lead` (which ends at column `col`), wrapped at spaces to 79 columns. */
+static void wrapped(cli_file *f, const char *lead, size_t col, const char *text)
+{
+    size_t at = strlen(lead);
+    cli_file_printf(f, "%s", lead);
+    while (*text != '\0') {
+        const char *sp = strchr(text, ' ');
+        size_t n = sp != NULL ? (size_t)(sp - text) : strlen(text);
+        if (at > col && at + 1 + n > 79) {
+            cli_file_printf(f, "\n%*s", (int)col, "");
+            at = col;
+        } else if (at > col) {
+            cli_file_printf(f, " ");
+            at++;
+        }
+        cli_file_write(f, text, n);
+        at += n;
+        text += n;
+        while (*text == ' ') {
+            text++;
+        }
+    }
+    cli_file_printf(f, "\n");
+}
+
+/* "safe 47.3%, compression 47.1%, ..." after a label of width `col`, wrapped at 79
+ * columns, then `tail`. */
+static void zones_list(cli_file *f, const ust_strain_verdict *v, size_t col, const char *tail)
+{
+    size_t at = col;
+    int z, first = 1;
+    for (z = 0; z < UST_ZONE_COUNT; z++) {
+        char item[64];
+        size_t n;
+        if (v->count[z] == 0) {
+            continue;
+        }
+        n = (size_t)snprintf(item, sizeof item, "%s %.1f%%", zone_words((ust_zone)z),
+                             100.0 * (double)v->area_fraction[z]);
+        if (!first && at + 2 + n > 79) {
+            cli_file_printf(f, ",\n%*s", (int)col, "");
+            at = col;
+        } else if (!first) {
+            cli_file_printf(f, ", ");
+            at += 2;
+        }
+        cli_file_printf(f, "%s", item);
+        at += n;
+        first = 0;
+    }
+    if (first) {
+        cli_file_printf(f, "(none)");
+        at += 6;
+    }
+    if (at + 1 + strlen(tail) > 79) {
+        cli_file_printf(f, "\n%*s%s\n", (int)col, "", tail);
+    } else {
+        cli_file_printf(f, " %s\n", tail);
+    }
+}
+
 static void text_report(const report *r, cli_file *f)
 {
     const ust_blank *b = &r->blank;
@@ -610,7 +689,7 @@ static void text_report(const report *r, cli_file *f)
     const ust_vis_result *vr = &r->vis;
     double bw = (double)(b->bbox_max.x - b->bbox_min.x), bh = (double)(b->bbox_max.y - b->bbox_min.y);
     const char *name = strrchr(r->o.path, '/');
-    int z, k, first = 1;
+    int k;
     name = name != NULL ? name + 1 : r->o.path;
     cli_file_printf(f, "unstamp %s press-forming report: %s\n", UST_VERSION_STRING, name);
     cli_file_printf(f, "=========================================================="
@@ -621,28 +700,21 @@ static void text_report(const report *r, cli_file *f)
         const ust_vec3 *dir = vr->has_best ? &vr->best.direction : &vr->hemi.direction;
         double draft = vr->has_best ? (double)vr->best.min_draft_deg
                                     : (double)vr->hemi.direction_min_draft_deg;
-        cli_file_printf(f, "  stampable     yes, in one stroke along (%.3f, %.3f, %.3f), "
-                           "smallest draft %.2f deg\n",
+        cli_file_printf(f, "  stampable     yes, one stroke along (%.3f, %.3f, %.3f), draft >= "
+                           "%.2f deg\n",
                         nz((double)dir->x, 3), nz((double)dir->y, 3), nz((double)dir->z, 3),
                         draft);
-    } else if (vr->hemi.weakly) {
+    } else if (zero_draft_only(vr)) {
         cli_file_printf(f, "  stampable     only with zero draft: walls parallel to the punch\n");
     } else {
         cli_file_printf(f, "  stampable     no: no single punch direction reaches the whole "
                            "surface\n");
     }
-    cli_file_printf(f, "  formability   %s: %s, worst triangle at %.0f%% of the limit (%s)\n",
+    cli_file_printf(f, "  formability   %s: %s; worst at %.0f%% of the limit (%s)\n",
                     cli_strain_verdict_word(&r->strain), verdict_words(r),
                     100.0 * (double)v->worst_ratio, r->material.name);
-    cli_file_printf(f, "  zones        ");
-    for (z = 0; z < UST_ZONE_COUNT; z++) {
-        if (v->count[z] > 0) {
-            cli_file_printf(f, "%s %s %.1f%%", first ? "" : ",", zone_words((ust_zone)z),
-                            100.0 * (double)v->area_fraction[z]);
-            first = 0;
-        }
-    }
-    cli_file_printf(f, "%s of the area\n", first ? " (none)" : "");
+    cli_file_printf(f, "  zones         ");
+    zones_list(f, v, 16, "of the area");
     cli_file_printf(f, "  blank         %.1f x %.1f mm, %.0f mm^2, material utilisation "
                        "%.1f%%\n",
                     bw, bh, (double)b->area_2d, 100.0 * (double)b->utilisation);
@@ -663,8 +735,13 @@ static void text_report(const report *r, cli_file *f)
                     (double)(r->hi.x - r->lo.x), (double)(r->hi.y - r->lo.y),
                     (double)(r->hi.z - r->lo.z));
     text_surfaces(r, f);
-    cli_file_printf(f, "  surface     DE %u (type %u): %s\n", (unsigned)r->part.de,
-                    (unsigned)r->part.entity_type, r->part.why);
+    {
+        char lead[64], why[sizeof r->part.why + 8];
+        snprintf(lead, sizeof lead, "  surface     DE %u (type %u):", (unsigned)r->part.de,
+                 (unsigned)r->part.entity_type);
+        snprintf(why, sizeof why, "%s", r->part.why);
+        wrapped(f, lead, 14, why);
+    }
     cli_file_printf(f, "  NURBS       degree %d x %d, %d x %d control points%s\n",
                     r->part.surface.degree_u, r->part.surface.degree_v, r->part.surface.count_u,
                     r->part.surface.count_v, r->part.surface.rational ? ", rational" : "");
@@ -719,27 +796,19 @@ static void text_report(const report *r, cli_file *f)
                         t0 * (1.0 - (double)s->thinning_min.value), t0,
                         (double)s->equivalent_mean);
     }
-    cli_file_printf(f, "  zones      ");
-    for (z = 0, first = 1; z < UST_ZONE_COUNT; z++) {
-        if (v->count[z] > 0) {
-            cli_file_printf(f, "%s %s %.1f%%", first ? "" : ",", zone_words((ust_zone)z),
-                            100.0 * (double)v->area_fraction[z]);
-            first = 0;
-        }
-    }
-    cli_file_printf(f, "%s of the part area\n", first ? " (none)" : "");
+    cli_file_printf(f, "  zones       ");
+    zones_list(f, v, 14, "of the part area");
     cli_file_printf(f, "  verdict     %s: %s (worst triangle at %.0f%% of the limit)\n",
                     cli_strain_verdict_word(&r->strain), verdict_words(r),
                     100.0 * (double)v->worst_ratio);
-    cli_file_printf(f, "  worst       triangle %zu at (u, v) (%.3f, %.3f): major %.4f, minor "
-                       "%.4f\n\n",
+    cli_file_printf(f, "  worst       triangle %zu at u %.3f v %.3f: major %.4f, minor %.4f\n\n",
                     v->worst_tri, (double)v->worst_u, (double)v->worst_v,
                     nz((double)v->worst_major, 4), nz((double)v->worst_minor, 4));
 
     cli_file_printf(f, "Visibility (%zu triangle normals)\n", r->gmap.count);
     cli_file_printf(f, "  one punch direction stamps it: %s\n",
                     vr->hemi.hemispherical ? "yes"
-                    : vr->hemi.weakly      ? "no (at best with walls of zero draft)"
+                    : zero_draft_only(vr)  ? "no (at best with walls of zero draft)"
                                            : "no");
     if (vr->hemi.hemispherical) {
         cli_file_printf(f, "  feasible punch direction (%.4f, %.4f, %.4f), minimum draft "
@@ -765,7 +834,7 @@ static void text_report(const report *r, cli_file *f)
         cli_file_printf(f, "  - none\n");
     }
     for (k = 0; k < r->warning_count; k++) {
-        cli_file_printf(f, "  - %s\n", r->warnings[k]);
+        wrapped(f, "  - ", 4, r->warnings[k]);
     }
     cli_file_printf(f, "\nThe strain verdict is a geometric estimate from an area-conserving "
                        "blank, not a\nfinite-element simulation (thesis 6.4).\n");
@@ -970,7 +1039,7 @@ static void html_report(const report *r, const cli_file *txt, cli_file *f)
                               : (double)vr->hemi.direction_min_draft_deg);
     } else {
         html_row(f, "Stampable in one stroke", "bad", "%s",
-                 vr->hemi.weakly ? "only with zero draft (walls parallel to the punch)"
+                 zero_draft_only(vr) ? "only with zero draft (walls parallel to the punch)"
                                  : "no: no single punch direction reaches the whole surface");
     }
     html_row(f, "Formability", strcmp(word, "ok") == 0 ? "ok" : "bad",
