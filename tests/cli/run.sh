@@ -1668,6 +1668,375 @@ if want animate && have animate; then
     rc_is 1 && err_format "$T/an/file"
 fi
 
+# ---- 9. Issue 9 as a new user reads it: conventions, the report in depth ---------------
+# Each defect the review of issue 9 found has a case here (report --out -, report help
+# listing options it refuses, partial reports, develop's two standard outputs, the man
+# page's coverage, '--', ...).
+
+# py_case NAME SCRIPT ARGS...: runs a python3 check now; it prints "ok" or a reason.
+py_case() {
+    _n=$1
+    shift
+    begin "$_n"
+    if [ "$HAVE_PY" != 1 ]; then
+        TOPEN=0
+        skip "python(no-python3)"
+        return 1
+    fi
+    _r=$("$PY" - "$@" 2>&1 <"$T/py_$$.py")
+    [ "$_r" = ok ] || no "$(printf '%s' "$_r" | head -n 3 | tr '\n' ' ')"
+}
+
+# The usage cases of group help, for the groups below when help is not selected.
+NOFILE="$T/no-such-file.igs"
+usage_case() {
+    _c=$1
+    shift
+    begin "usage: unstamp $_c $*"
+    ust "$_c" "$@"
+    usage_checks
+}
+
+# ust_at DIR ARGS...: runs the tool with DIR as working directory (for names like '-x').
+case $UNSTAMP in
+/*) UNSTAMP_ABS=$UNSTAMP ;;
+*) UNSTAMP_ABS=$PWD/$UNSTAMP ;;
+esac
+ust_at() {
+    _d=$1
+    shift
+    # shellcheck disable=SC2086
+    (cd "$_d" && $CLI_WRAP "$UNSTAMP_ABS" $ARENA_ARGS "$@" </dev/null >"$T/out" 2>"$T/err")
+    RC=$?
+    crash_check "$*"
+}
+
+if want conv; then
+    # The man page lists, in each command's section, every long option of its --help.
+    sed 's/\\-/-/g; s/\\f[BIRP]//g; s/\\://g' doc/unstamp.1 >"$T/man.txt"
+    for c in $COMMANDS; do
+        have "$c" conv || continue
+        begin "conv: the man page's section on $c names every option of '$c --help'"
+        awk -v c="$c" '/^\.S[HS] /{ins = ($0 ~ "^\\.SS \"" c " ")} ins' "$T/man.txt" \
+            >"$T/man_$c.txt"
+        [ -s "$T/man_$c.txt" ] || no "no section .SS \"$c ...\" in doc/unstamp.1"
+        "$UNSTAMP" "$c" --help 2>/dev/null | grep -o -- '--[a-z][a-z0-9-]*' | sort -u |
+            grep -Ev -- '^--(help|quiet|arena-bytes|version)$' >"$T/opts_$c"
+        while read -r _o; do
+            live || break
+            grep -q -- "$_o" "$T/man_$c.txt" || no "$_o is not in the man page's section on $c"
+        done <"$T/opts_$c"
+    done
+    begin "conv: the man page's global options are those of 'unstamp --help'"
+    "$UNSTAMP" --help | grep -o -- '--[a-z][a-z0-9-]*' | sort -u >"$T/opts_global"
+    while read -r _o; do
+        live || break
+        grep -q -- "$_o" "$T/man.txt" || no "$_o is not in the man page"
+    done <"$T/opts_global"
+    if command -v groff >/dev/null 2>&1; then
+        begin "conv: the man page renders without a groff warning"
+        groff -man -ww -z doc/unstamp.1 >"$T/out" 2>"$T/err"
+        [ -s "$T/err" ] && no "groff: $(head -n 2 "$T/err" | tr '\n' ' ')"
+    fi
+
+    # Every command that reads an IGES file reads '-' (standard input).
+    cp "$FIX/plane.igs" "$T/o/-plane.igs"
+    for spec in "info" "eval --grid 3x3" "develop --grid 5x5" "strain --grid 5x5" \
+        "visibility --grid 5x5" "render --view part --size 64x48 --out $T/o/si.png" \
+        "animate --frames 2 --size 64x48 --gif-only --out $T/o/sian" \
+        "report --grid 5x5 --size 64x64 --frames 0 --out $T/o/sirep"; do
+        # shellcheck disable=SC2086
+        set -- $spec
+        have "$1" conv || continue
+        begin "conv: unstamp $1 - reads standard input"
+        # shellcheck disable=SC2086
+        ust_in "$FIX/plane.igs" $spec --quiet -
+        rc_is 0 && err_empty
+        begin "conv: unstamp $1 -- -plane.igs (a file name after --)"
+        # shellcheck disable=SC2086
+        ust_at "$T/o" $spec --quiet -- -plane.igs
+        rc_is 0 && err_empty
+        begin "conv: unstamp $1 -plane.igs without -- is an unknown option"
+        # shellcheck disable=SC2086
+        ust_at "$T/o" $spec -plane.igs
+        usage_checks
+        begin "conv: unstamp $1 --quiet prints nothing on standard error"
+        # shellcheck disable=SC2086
+        ust $spec --quiet "$FIX/plane.igs"
+        rc_is 0 && err_empty
+    done
+
+    # --opt=value everywhere: the same results as --opt value.
+    if have report conv; then
+        begin "conv: report takes --opt=value for every valued option"
+        ust report "$FIX/hood.igs" --out="$T/o/eq" --grid=12x10 --surface=1 --method=robust \
+            --epsilon=0.3 --direction=0,0,1 --min-draft=1 --size=96x64 --frames=2 \
+            --material=DC06 --thickness=0.9 --n=0.2 --flc=keeler --margin=0.05 --quiet
+        rc_is 0 && err_empty && out_empty && grep -q 'DC06, t0 0.90 mm, n 0.200' \
+            "$T/o/eq/report.txt" || no "report.txt does not show --material=DC06 --thickness=0.9 --n=0.2"
+    fi
+    if have develop conv; then
+        begin "conv: develop --svg=F --json"
+        ust develop "$FIX/hood.igs" --grid=8x8 --svg="$T/o/eq.svg" --json --quiet
+        rc_is 0 && [ -s "$T/o/eq.svg" ] || no "no SVG"
+    fi
+fi
+
+if want report && have report; then
+    R=$T/rep9
+    begin "report: the summary on standard output is report.txt"
+    ust report "$FIX/pan.igs" --out "$R" --grid 24x24 --size 160x120 --frames 4
+    rc_is 0 && same_file "$T/out" "$R/report.txt" && err_has 'report: written to'
+    begin "report: report.txt holds what issue 9 lists"
+    for w in '^Verdict' 'stampable' 'formability' 'units +MM' 'size +[0-9.]+ x [0-9.]+ x' \
+        'surfaces +1 in the file' 'surface +DE 1' 'grid +24 x 24' 'outline +[0-9.]+ x [0-9.]+ mm' \
+        'utilisation' 'area conservation \(thesis Table 1\)' '3D area mm\^2 +2D area mm\^2' \
+        'strain extremes \(thesis Table 2\)' '^ +major ' '^ +minor ' '^ +average ' \
+        'zones +safe' 'best direction' 'minimum draft' '^Warnings'; do
+        live || break
+        grep -Eq -- "$w" "$R/report.txt" || no "report.txt lacks /$w/"
+    done
+    begin "report: report.txt has no line over 80 columns and no '-0.0000'"
+    awk 'length($0) > 80 { print "line " NR " has " length($0) " columns"; exit 1 }' \
+        "$R/report.txt" >"$T/long" || no "$(cat "$T/long")"
+    live && grep -q -- '-0\.0*[^0-9]' "$R/report.txt" && no "negative zero: $(grep -- '-0\.0*[^0-9]' "$R/report.txt" | head -n 1)"
+    begin "report: report.html shows the verdict, every picture and only local files"
+    for p in part.png blank.png strain_major.png strain_minor.png thinning.png zones.png \
+        fld.png gauss.png dieset.png forming.gif; do
+        live || break
+        grep -q "<img src=\"$p\"" "$R/report.html" || no "report.html does not show $p"
+        [ -s "$R/$p" ] || no "$p is missing"
+    done
+    grep -o '\(src\|href\)="[^"]*"' "$R/report.html" | sed 's/^[a-z]*="//; s/"$//' >"$T/refs"
+    while read -r _ref; do
+        live || break
+        case $_ref in
+        *:* | /* | //*) no "report.html refers to $_ref (not a file beside it)" ;;
+        *) [ -f "$R/$_ref" ] || no "report.html refers to $_ref, which is not there" ;;
+        esac
+    done <"$T/refs"
+    live && grep -Eiq '<script|<link|@import|url\(' "$R/report.html" &&
+        no "report.html loads a script, a style sheet or a url()"
+    live && { grep -q 'Stampable in one stroke' "$R/report.html" &&
+        grep -q 'Formability' "$R/report.html" || no "report.html has no verdict table"; }
+    begin "report: the pictures are the images render and animate draw"
+    for v in "part part" "blank blank" "strain_major strain --field major" \
+        "zones strain --field zone" "fld fld" "gauss gauss" "dieset dieset --transparent"; do
+        # shellcheck disable=SC2086
+        set -- $v
+        _p=$1
+        shift
+        live || break
+        ust render "$FIX/pan.igs" --grid 24x24 --size 160x120 --quiet --view "$@" \
+            --out "$T/o/r9_$_p.png"
+        rc_is 0 && { cmp -s "$T/o/r9_$_p.png" "$R/$_p.png" ||
+            no "$_p.png differs from render --view $*"; }
+    done
+    ust animate "$FIX/pan.igs" --grid 24x24 --size 80x60 --frames 4 --gif-only --quiet \
+        --out "$T/o/r9an"
+    rc_is 0 && { cmp -s "$T/o/r9an/forming.gif" "$R/forming.gif" ||
+        no "forming.gif differs from animate --gif-only"; }
+
+    cat >"$T/py_$$.py" <<'PYEOF'
+import json, subprocess, sys
+rep, exe, igs, grid = sys.argv[1:5]
+r = json.load(open(rep))
+want = ["unstamp", "part", "blank", "strain", "visibility", "punch_direction", "pictures",
+        "verdict", "warnings"]
+if list(r) != want:
+    print("top-level keys", list(r), "expected", want); sys.exit()
+def stage(*args):
+    out = subprocess.run([exe, "--quiet"] + list(args), stdout=subprocess.PIPE,
+                         stdin=subprocess.DEVNULL, check=True).stdout
+    return json.loads(out)
+for name, args, skip in (
+        ("blank", ["develop", igs, "--grid", grid, "--json"], {"time_ms", "peak_bytes"}),
+        ("strain", ["strain", igs, "--grid", grid, "--json"], set()),
+        ("visibility", ["visibility", igs, "--grid", grid, "--json"], set()),
+        ("part", ["info", "--json", igs], set())):
+    s = stage(*args)
+    a = r[name]
+    for k in s:
+        if k not in a:
+            print(name, "lacks", k, "of", args[0], "--json"); sys.exit()
+        if k not in skip and s[k] != a[k]:
+            print(name + "." + k, "differs from", args[0], "--json"); sys.exit()
+    if name != "part" and set(a) != set(s):
+        print(name, "has keys", sorted(set(a) - set(s)), "that", args[0], "lacks"); sys.exit()
+for k in ("surface_count", "de", "type", "why", "grid", "bbox", "size_mm", "area_true"):
+    if k not in r["part"]:
+        print("part lacks", k); sys.exit()
+v = r["verdict"]
+if set(v) != {"stampable", "weakly_stampable", "formability", "reliable"}:
+    print("verdict keys", sorted(v)); sys.exit()
+if not all(isinstance(w, str) for w in r["warnings"]):
+    print("warnings are not strings"); sys.exit()
+if sorted(r["pictures"]) != sorted(["part.png", "blank.png", "strain_major.png",
+        "strain_minor.png", "thinning.png", "zones.png", "fld.png", "gauss.png",
+        "dieset.png", "forming.gif"]):
+    print("pictures", r["pictures"]); sys.exit()
+print("ok")
+PYEOF
+    py_case "report: report.json holds exactly what info, develop, strain, visibility --json print" \
+        "$R/report.json" "$UNSTAMP" "$FIX/pan.igs" 24x24
+
+    cat >"$T/py_$$.py" <<'PYEOF'
+import json, sys
+r = json.load(open(sys.argv[1]))
+words = sys.argv[2:]
+ws = " ".join(r["warnings"])
+for w in words:
+    if w == "-none":
+        if r["warnings"]:
+            print("warnings given:", ws[:160]); sys.exit()
+    elif w not in ws:
+        print("no warning with '%s' in: %s" % (w, ws[:200])); sys.exit()
+print("ok")
+PYEOF
+    for spec in "hood 40x40 -none" "pan 24x24 99th%percentile" "s_shape 20x20 no%single%punch%direction" \
+        "cup 40x40 parallel%to%the%punch" "trimmed 10x10 trimmed%surface"; do
+        # shellcheck disable=SC2086
+        set -- $spec
+        begin "report: $1.igs --grid $2: the summary warns plainly"
+        ust report "$FIX/$1.igs" --out "$T/o/w_$1" --grid "$2" --size 64x64 --frames 0 --quiet
+        rc_is 0 || continue
+        end_case
+        py_case "report: $1.igs: report.json's warnings" "$T/o/w_$1/report.json" \
+            $(echo "$3" | tr '%' ' ' | sed 's/^/"/; s/$/"/' | tr -d '"')
+    done 2>/dev/null
+    begin "report: the hood says 'warnings      none' in its verdict"
+    grep -q '^  warnings      none' "$T/o/w_hood/report.txt" || no "no 'warnings none'"
+
+    begin "report: --out - is refused (no file or folder named '-')"
+    ust_at "$T/o" report "$PWD/$FIX/plane.igs" --out -
+    usage_checks && file_absent "$T/o/-/report.txt"
+    begin "report: --out '' is refused"
+    ust report "$FIX/plane.igs" --out ''
+    usage_checks
+    begin "report: --help lists no option that report refuses"
+    ust report --help
+    rc_is 0 && for o in --grid-file --json --svg --dxf --csv --iges; do
+        grep -Eq -- "^ +$o( |\$)" "$T/out" && { no "report --help lists $o"; break; }
+    done
+    live && { grep -c -- '--surface' "$T/out" | grep -qx 1 ||
+        no "report --help lists --surface more than once"; }
+    for o in --grid-file --json "--svg x.svg"; do
+        # shellcheck disable=SC2086
+        usage_case report "$NOFILE" --out "$T/o/x" $o
+    done
+    begin "report: a margin the curve cannot take is refused before the file is read"
+    ust report "$NOFILE" --out "$T/o/m" --margin 0.5
+    usage_checks && err_has 'margin' && file_absent "$T/o/m"
+    begin "report: a missing file leaves no output folder behind"
+    ust report "$NOFILE" --out "$T/o/nofolder"
+    rc_is 1 && err_has "stage 'read'" && file_absent "$T/o/nofolder"
+    # A failed run over an existing report leaves it as it was, byte for byte.
+    ust report "$FIX/hood.igs" --out "$T/o/old" --grid 12x12 --size 64x64 --frames 2 --quiet
+    (cd "$T/o/old" && cksum ./* >"$T/old.sum")
+    for spec in "sphere.igs 20x20 develop" "bad/nan.igs 20x20 read" "cup.igs 3x3 files"; do
+        # shellcheck disable=SC2086
+        set -- $spec
+        begin "report: a failure in stage '$3' ($1 --grid $2) leaves the old report as it was"
+        ust report "$FIX/$1" --out "$T/o/old" --grid "$2" --size 64x64 --frames 2
+        rc_is 1 && err_has "stage '$3'" && no_tmp "$T/o/old"
+        live && { (cd "$T/o/old" && cksum ./* >"$T/new.sum"); cmp -s "$T/old.sum" "$T/new.sum" ||
+            no "the files of the earlier report changed"; }
+    done
+    begin "report: a picture that cannot be written fails stage 'pictures', nothing changes"
+    mkdir -p "$T/o/old/fld.png.tmp"
+    ust report "$FIX/hood.igs" --out "$T/o/old" --grid 14x14 --size 64x64 --frames 2
+    rc_is 1 && err_has "stage 'pictures'" && err_has 'fld.png'
+    rmdir "$T/o/old/fld.png.tmp"
+    live && { (cd "$T/o/old" && cksum ./* >"$T/new.sum"); cmp -s "$T/old.sum" "$T/new.sum" ||
+        no "the files of the earlier report changed"; } && no_tmp "$T/o/old"
+    if [ -z "$CLI_WRAP" ]; then
+        # Killed in the middle (SIGTERM, SIGINT): the staged temporaries go, the old report
+        # stays. The run is made slow enough (a fine grid, large pictures) to be caught.
+        for sig in TERM INT; do
+            begin "report: SIGTERM/SIGINT mid-run ($sig) leaves no temporary and the old report"
+            "$UNSTAMP" report "$FIX/hood.igs" --out "$T/o/old" --grid 300x300 --size 1600x1200 \
+                --frames 60 --quiet --arena-bytes 536870912 </dev/null >/dev/null 2>"$T/err" &
+            _pid=$!
+            _k=0
+            while [ $_k -lt 200 ]; do
+                ls "$T/o/old/"*.tmp >/dev/null 2>&1 && break
+                kill -0 $_pid 2>/dev/null || break
+                sleep 0.05
+                _k=$((_k + 1))
+            done
+            kill -"$sig" $_pid 2>/dev/null
+            wait $_pid 2>/dev/null
+            RC=$?
+            if [ "$RC" -eq 0 ]; then
+                TOPEN=0
+                skip "kill(the-run-ended-first)"
+                (cd "$T/o/old" && cksum ./* >"$T/old.sum")
+                continue
+            fi
+            [ "$RC" -ge 128 ] || no "exit status $RC, expected death by SIG$sig"
+            no_tmp "$T/o/old"
+            live && { (cd "$T/o/old" && cksum ./* >"$T/new.sum"); cmp -s "$T/old.sum" "$T/new.sum" ||
+                no "the files of the earlier report changed"; }
+        done
+    fi
+    begin "report: --quiet prints nothing at all"
+    ust report "$FIX/plane.igs" --out "$T/o/q" --grid 6x6 --size 64x64 --frames 0 --quiet
+    rc_is 0 && out_empty && err_empty && [ -s "$T/o/q/report.txt" ] || no "no report.txt"
+    begin "report: - reads standard input; the summary names the file '-'"
+    ust_in "$FIX/plane.igs" report - --out "$T/o/si2" --grid 6x6 --size 64x64 --frames 0 --quiet
+    rc_is 0 && grep -q '^  file        -$' "$T/o/si2/report.txt" || no "report.txt does not name '-'"
+fi
+
+if want atomic; then
+    O9=$T/o9
+    mkdir -p "$O9"
+    if have develop atomic; then
+        begin "atomic: develop --svg - --dxf - is refused (one standard output)"
+        ust develop "$FIX/plane.igs" --grid 5x5 --svg - --dxf -
+        usage_checks
+        begin "atomic: develop --svg - --json is refused (one standard output)"
+        ust develop "$FIX/plane.igs" --grid 5x5 --svg - --json
+        usage_checks
+        begin "atomic: develop --svg F --dxf F is refused (one file, two outputs)"
+        ust develop "$FIX/plane.igs" --grid 5x5 --svg "$O9/a" --dxf "$O9/a"
+        usage_checks && file_absent "$O9/a"
+        begin "atomic: develop: a later output that fails leaves an earlier one as it was"
+        cp "$T/keep" "$O9/k.svg"
+        ust develop "$FIX/plane.igs" --grid 5x5 --svg "$O9/k.svg" --dxf "$O9/notadir/d.dxf"
+        rc_is 1 && err_has 'notadir' && same_file "$O9/k.svg" "$T/keep" && no_tmp "$O9"
+        begin "atomic: develop --svg DIR: the folder is named, nothing is written"
+        mkdir -p "$O9/dir.svg"
+        ust develop "$FIX/plane.igs" --grid 5x5 --svg "$O9/dir.svg" --csv "$O9/c.csv"
+        rc_is 1 && err_has 'Is a directory' && file_absent "$O9/c.csv" && no_tmp "$O9"
+        begin "atomic: develop --no-transform applies to IGES input (the 124 chain is skipped)"
+        ust develop "$FIX/chain124.igs" --grid 6x6 --json --quiet
+        cp "$T/out" "$O9/t.json"
+        ust develop "$FIX/chain124.igs" --grid 6x6 --json --no-transform --quiet
+        rc_is 0 && { cmp -s "$T/out" "$O9/t.json" && no "--no-transform changed nothing"; }
+        usage_case develop --grid-file "$NOFILE" --no-transform
+    fi
+    if have strain atomic; then
+        begin "atomic: strain --csv F --vtk (failing): the existing CSV keeps its content"
+        cp "$T/keep" "$O9/s.csv"
+        ust strain "$FIX/hood.igs" --grid 8x8 --csv "$O9/s.csv" --vtk "$O9/notadir/s.vtk"
+        rc_is 1 && err_has 'notadir' && same_file "$O9/s.csv" "$T/keep" && no_tmp "$O9"
+        begin "atomic: strain --csv naming the blank VTK file is refused"
+        ust strain "$FIX/hood.igs" --grid 8x8 --csv "$O9/s_blank.vtk" --vtk "$O9/s.vtk"
+        usage_checks
+    fi
+    if have animate atomic; then
+        begin "atomic: animate: a failed rerun leaves the frames of the earlier run"
+        ust animate "$FIX/pan.igs" --frames 2 --start flat --grid 12x12 --size 64x48 \
+            --frames-only --quiet --out "$O9/an"
+        cp "$O9/an/frame_0000.png" "$O9/an0.png"
+        mkdir -p "$O9/an/forming.gif"
+        ust animate "$FIX/pan.igs" --frames 2 --start flat --grid 12x12 --size 80x60 \
+            --quiet --out "$O9/an"
+        rc_is 1 && err_has 'forming.gif' && same_file "$O9/an/frame_0000.png" "$O9/an0.png" &&
+            no_tmp "$O9"
+    fi
+fi
+
 # The PNGs through a decoder that is not ours (Python's zlib): chunk CRCs, the inflated
 # size h (1 + 3 w), valid filter bytes; one python run for all of them.
 if [ -s "$T/pngs" ]; then
