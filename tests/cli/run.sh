@@ -1982,6 +1982,11 @@ PYEOF
     begin "report: --quiet prints nothing at all"
     ust report "$FIX/plane.igs" --out "$T/o/q" --grid 6x6 --size 64x64 --frames 0 --quiet
     rc_is 0 && out_empty && err_empty && [ -s "$T/o/q/report.txt" ] || no "no report.txt"
+    begin "report: --surface DE: the summary says the surface was asked for with --surface"
+    ust report "$FIX/trimmed.igs" --surface 1 --out "$T/o/ts" --grid 5x5 --size 64x64 \
+        --frames 0 --quiet
+    rc_is 0 && { grep -q 'DE 1 (type 128): asked for with --surface 1' "$T/o/ts/report.txt" ||
+        no "report.txt: $(grep '  surface  ' "$T/o/ts/report.txt")"; }
     begin "report: - reads standard input; the summary names the file '-'"
     ust_in "$FIX/plane.igs" report - --out "$T/o/si2" --grid 6x6 --size 64x64 --frames 0 --quiet
     rc_is 0 && grep -q '^  file        -$' "$T/o/si2/report.txt" || no "report.txt does not name '-'"

@@ -195,7 +195,7 @@ int cli_load_part(cli_env *env, const char *path, long de, int no_transform, cli
             }
             return CLI_FAIL;
         }
-        snprintf(part->why, sizeof part->why, "DE %ld was asked for (--de)", de);
+        snprintf(part->why, sizeof part->why, "asked for with --surface %ld", de);
     } else {
         long k = ust_iges_surface_largest(doc);
         if (k < 0) {
