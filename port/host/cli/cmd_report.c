@@ -1046,6 +1046,20 @@ static void html_report(const report *r, const cli_file *txt, cli_file *f)
              "%s: %s; worst triangle at %.0f%% of the forming limit (%s, t0 %.2f mm)", word,
              verdict_words(r), 100.0 * (double)r->strain.verdict.worst_ratio, r->material.name,
              (double)r->material.thickness_mm);
+    {
+        char zones[400];
+        size_t n = 0;
+        int z;
+        zones[0] = '\0';
+        for (z = 0; z < UST_ZONE_COUNT; z++) {
+            if (r->strain.verdict.count[z] > 0 && n + 64 < sizeof zones) {
+                n += (size_t)snprintf(zones + n, sizeof zones - n, "%s%s %.1f%%",
+                                      n > 0 ? ", " : "", zone_words((ust_zone)z),
+                                      100.0 * (double)r->strain.verdict.area_fraction[z]);
+            }
+        }
+        html_row(f, "Zones", "", "%s of the part area", n > 0 ? zones : "(none)");
+    }
     html_row(f, "Blank", "", "%.1f x %.1f mm, %.0f mm^2, material utilisation %.1f%%",
              (double)(b->bbox_max.x - b->bbox_min.x), (double)(b->bbox_max.y - b->bbox_min.y),
              (double)b->area_2d, 100.0 * (double)b->utilisation);
