@@ -2020,6 +2020,23 @@ if want atomic; then
         rc_is 0 && { cmp -s "$T/out" "$O9/t.json" && no "--no-transform changed nothing"; }
         usage_case develop --grid-file "$NOFILE" --no-transform
     fi
+    if [ -w /dev/full ] && [ -z "$CLI_WRAP" ]; then
+        # A full standard output fails the run before any file is renamed into place.
+        for spec in "develop --grid 5x5 --svg - --dxf $O9/full.dxf:$O9/full.dxf" \
+            "report --grid 5x5 --size 64x64 --frames 0 --out $O9/full:$O9/full"; do
+            _f=${spec##*:}
+            # shellcheck disable=SC2086
+            set -- ${spec%:*}
+            have "$1" atomic || continue
+            begin "atomic: $1 with standard output full writes no file"
+            # shellcheck disable=SC2086
+            "$UNSTAMP" $ARENA_ARGS "$@" "$FIX/plane.igs" </dev/null >/dev/full 2>"$T/err"
+            RC=$?
+            crash_check "$*"
+            rc_is 1 && err_has 'cannot write standard output' && file_absent "$_f" &&
+                no_tmp "$O9"
+        done
+    fi
     if have strain atomic; then
         begin "atomic: strain --csv F --vtk (failing): the existing CSV keeps its content"
         cp "$T/keep" "$O9/s.csv"

@@ -221,6 +221,17 @@ void cli_outset_abort(cli_outset *s)
 int cli_outset_commit(cli_outset *s)
 {
     cli_outset_item *it;
+    /* Standard output first: when it cannot be written (a full disk, a closed pipe) the
+     * run fails before any file is in place. */
+    for (it = s->tail; it != NULL; it = it->newer) {
+        if (it->tmp == NULL &&
+            ((it->len > 0 && fwrite(it->data, 1, it->len, stdout) != it->len) ||
+             fflush(stdout) != 0)) {
+            cli_error("-: cannot write standard output: %s", strerror(errno));
+            cli_outset_abort(s);
+            return CLI_FAIL;
+        }
+    }
     for (it = s->tail; it != NULL; it = it->newer) {
         if (it->tmp != NULL && rename(it->tmp, it->path) != 0) {
             int err = errno;
@@ -230,15 +241,6 @@ int cli_outset_commit(cli_outset *s)
                     (void)remove(it->tmp);
                 }
             }
-            release(s);
-            return CLI_FAIL;
-        }
-    }
-    for (it = s->tail; it != NULL; it = it->newer) {
-        if (it->tmp == NULL &&
-            ((it->len > 0 && fwrite(it->data, 1, it->len, stdout) != it->len) ||
-             fflush(stdout) != 0)) {
-            cli_error("-: cannot write standard output: %s", strerror(errno));
             release(s);
             return CLI_FAIL;
         }

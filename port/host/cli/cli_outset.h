@@ -9,7 +9,8 @@
  * half-written file and every existing output keeps its content, and a run killed by
  * SIGINT, SIGTERM, SIGHUP or SIGPIPE removes its temporaries before it dies (SIGKILL
  * cannot be caught: then PATH.tmp files may remain, never a half-written PATH).
- * Standard output ("-") is written at commit, after every file is in place.
+ * Standard output ("-") is written at commit, before the files are renamed: if it cannot
+ * be written, no file is.
  */
 #ifndef UST_CLI_OUTSET_H
 #define UST_CLI_OUTSET_H
@@ -38,9 +39,9 @@ int cli_outset_add(cli_outset *s, cli_file *f);
 /* 1 if `path` is already staged in the set. */
 int cli_outset_has(const cli_outset *s, const char *path);
 
-/* Renames every temporary onto its name, in the order they were added, then writes
- * standard output. Returns 0; or prints the error, removes the temporaries not yet
- * renamed and returns CLI_FAIL. The set is empty afterwards and its handlers disarmed. */
+/* Writes standard output, then renames every temporary onto its name in the order they
+ * were added. Returns 0; or prints the error, removes the temporaries not yet renamed
+ * and returns CLI_FAIL. The set is empty afterwards and its handlers disarmed. */
 int cli_outset_commit(cli_outset *s);
 
 /* Removes every staged temporary; the set is empty afterwards, its handlers disarmed. */
