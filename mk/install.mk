@@ -11,6 +11,7 @@ INSTALL_TEST := $(BUILD)/install-test
 INSTALL_ROOT := $(abspath $(INSTALL_TEST))/root
 INSTALL_PFX := $(abspath $(INSTALL_TEST))/prefix
 INSTALL_CHECK_FLAGS := -std=c99 -pedantic -Wall -Wextra -Werror
+INSTALL_VERSION := $(shell sed -n 's/.*UST_VERSION_STRING "\(.*\)"/\1/p' include/ust_base.h)
 
 .PHONY: test-install
 ## test-install: install into temporary trees, link the README example via pkg-config
@@ -49,7 +50,7 @@ test-install: $(EXAMPLE).c
 	    echo "test-install: the example linked against the installed library did not run:"; \
 	    cat $(INSTALL_TEST)/example.out; exit 1; }
 	$(Q)v=$$($(INSTALL_ROOT)/usr/local/bin/unstamp --version) && \
-	    test "$$v" = "unstamp $(shell sed -n 's/.*UST_VERSION_STRING "\(.*\)"/\1/p' include/ust_base.h)" || { \
+	    test "$$v" = "unstamp $(INSTALL_VERSION)" || { \
 	    echo "test-install: installed unstamp --version says '$$v'"; exit 1; }
 	$(Q)$(INSTALL_ROOT)/usr/local/bin/unstamp report fixtures/iges/hood.igs --grid 20x20 \
 	    --size 160x120 --frames 2 --quiet --out $(INSTALL_TEST)/report && \

@@ -687,7 +687,8 @@ static void text_report(const report *r, cli_file *f)
     const ust_strain_stats *s = &r->strain.field.stats;
     const ust_strain_verdict *v = &r->strain.verdict;
     const ust_vis_result *vr = &r->vis;
-    double bw = (double)(b->bbox_max.x - b->bbox_min.x), bh = (double)(b->bbox_max.y - b->bbox_min.y);
+    double bw = (double)(b->bbox_max.x - b->bbox_min.x);
+    double bh = (double)(b->bbox_max.y - b->bbox_min.y);
     const char *name = strrchr(r->o.path, '/');
     int k;
     name = name != NULL ? name + 1 : r->o.path;
