@@ -3,6 +3,7 @@
  */
 #include <string.h>
 #include "cli.h"
+#include "cli_info.h"
 
 static const char *const usage =
     "usage: unstamp info [--json] [-o FILE] FILE.igs\n"
@@ -322,6 +323,11 @@ static void print_text(cli_env *env, cli_file *f, const char *path, const ust_ig
     }
 }
 
+void cli_info_json(cli_env *env, cli_file *f, const char *path, const ust_iges *doc)
+{
+    print_json(env, f, path, doc, ust_iges_surface_largest(doc));
+}
+
 int cli_cmd_info(cli_env *env, int argc, char **argv)
 {
     const char *path = NULL, *outp = "-";
@@ -334,7 +340,20 @@ int cli_cmd_info(cli_env *env, int argc, char **argv)
     long def;
     uint32_t k;
     ust_status st;
+    int dashdash = 0;
     for (i = 1; i < argc; i++) {
+        if (!dashdash && cli_flag(argv, i, "--")) {
+            dashdash = 1; /* the end of the options: what follows is a file name */
+            continue;
+        }
+        if (dashdash) {
+            if (path != NULL) {
+                return cli_usage_error("info", "one input file only ('%s' and '%s')", path,
+                                       argv[i]);
+            }
+            path = argv[i];
+            continue;
+        }
         int r;
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
             fputs(usage, stdout);
