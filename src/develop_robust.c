@@ -66,29 +66,64 @@
 #define LEVELS_MAX 24     /* 2^22 > UST_GRID_MAX: enough levels for any grid */
 #define COARSE_SIDE 7     /* the coarsest level is at most 7 x 7: resolves a revolved part's
                            * sectors well enough, and its solve is cheap */
+#ifndef W_AREA_F0
 #define W_AREA_F0 1       /* area weight of stage 2: balanced with shape, well conditioned */
+#endif
+#ifndef W_AREA_POLISH
 #define W_AREA_POLISH 1000 /* area weight of stage 4: per-triangle area errors ~1e-3 */
+#endif
+#ifndef FAS_PRE
 #define FAS_PRE 2         /* smoothing sweeps before and after each coarse correction */
+#endif
+#ifndef FAS_POST
 #define FAS_POST 2
+#endif
+#ifndef FMG_CYCLES
 #define FMG_CYCLES 6      /* V-cycles per level of the full multigrid, coarse levels (cheap:
                            * they shape the blank's large scale, e.g. a cup's roundness) */
-#define FMG_CYCLES_1 3    /* on level 1 (a quarter of the finest: not cheap any more) */
-#define FMG_CYCLES_FINE 1 /* and on the finest level */
+#endif
+#ifndef FMG_CYCLES_BASE
+#define FMG_CYCLES_BASE 3 /* and on the base level */
+#endif
+#ifndef BASE_SIDE
+#define BASE_SIDE 48      /* the base level: the coarsest with both sides >= 48 */
+#endif
+#ifndef LINE_TRIES
 #define LINE_TRIES 5      /* backtracking halvings of a vertex step */
+#endif
+#ifndef POISSON_STEPS
 #define POISSON_STEPS 3   /* stage 3 */
+#endif
 #ifndef POLISH_SKIP
 #define POLISH_SKIP UST_R(2e-3) /* stage 4 leaves vertices whose triangles are within 0.2% */
 #endif
+#ifndef POISSON_CYCLES
 #define POISSON_CYCLES 2
+#endif
+#ifndef POISSON_SMOOTH
 #define POISSON_SMOOTH 2
+#endif
+#ifndef POISSON_COARSE
 #define POISSON_COARSE 40
+#endif
 #define TAU_SLOPE UST_R(0.1) /* stage 3: step fractions of neighbouring rows differ by 0.1 at
                               * most, so a row damped near a pole eases off over ten rows */
+#ifndef TAU_PASSES
 #define TAU_PASSES 6      /* stage 3: checks of the final positions before one fraction is
                            * used everywhere */
+#endif
 #define KEEP_DISPLACE UST_R(0.05) /* stage 3: a displaced triangle keeps 5% of its area: the
                                    * flow may compress (a cup's wall halves) but not fold */
+#ifndef COARSE_SWEEPS
 #define COARSE_SWEEPS 60 /* coarsest level: symmetric Gauss-Seidel sweeps per solve */
+#endif
+
+#ifdef USTI_DEV_PROF
+void usti_dev_prof(int stage, const ust_vec2 *p);
+#define PROF(k, p) usti_dev_prof(k, p)
+#else
+#define PROF(k, p) ((void)0)
+#endif
 
 typedef struct lvl lvl;
 struct lvl {
@@ -107,16 +142,14 @@ struct lvl {
     ust_real *phi;   /* Poisson, finest level: potential (full precision: the displacement
                       * is its gradient over triangles a few micrometres wide at a pole) */
     float *phic;     /* Poisson, coarser levels: potential corrections */
-    uint32_t *ri0;   /* levels >= 1: finest-level index of each row (coarse positions are
-                      * the finest ones there while stage 3 runs) */
-    uint32_t *rj0;   /* ... and of each column */
-    const struct lvl *fine; /* the finest level (for those positions) */
     float *rhs;      /* Poisson: right-hand side */
 };
 
 typedef struct rctx {
     lvl L[LEVELS_MAX];
     int nl;
+    int base;        /* the finest level of the current stage */
+    int pcycles;
     uint32_t w;      /* welds */
     ust_real wa;     /* current area weight */
     size_t *cp;      /* copy list buffer (max(m, n) + 2 entries) */
@@ -605,23 +638,99 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
     }
 }
 
-/* Finer positions interpolated from the coarse ones (full multigrid start). */
-static void prolong_positions(const rctx *c, const lvl *C, lvl *F)
+static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                      ust_vec2 P[3][3]);
+
+/* Finer positions from the coarse ones by the local developments of the coarse cells:
+ * every finer vertex inside a coarse cell is placed by the affine map of the coarse
+ * triangle it lies in (in the development of the cell's finer block), which carries that
+ * triangle's development onto its blank; a vertex on a coarse edge gets the mean of its
+ * cells' placements. Exact for a developable part with an isometric coarse blank. `wsum`
+ * is N floats of temporary storage. */
+static void prolong_dev(const rctx *c, const lvl *C, lvl *F, float *wsum)
 {
-    size_t N = (size_t)F->m * F->n, v, par[3];
-    ust_real wt[3];
+    size_t N = (size_t)F->m * F->n, v;
+    uint32_t I, J;
     for (v = 0; v < N; v++) {
-        int np, k;
-        ust_vec2 p = {0, 0};
+        F->p[v].x = F->p[v].y = 0;
+        wsum[v] = 0;
+    }
+    for (I = 0; I + 1 < C->m; I++) {
+        for (J = 0; J + 1 < C->n; J++) {
+            uint32_t i0 = C->ri[I], j0 = C->rj[J], bi = C->ri[I + 1] - i0, bj = C->rj[J + 1] - j0;
+            uint32_t a, b;
+            size_t V = (size_t)I * C->n + J;
+            ust_vec2 P[3][3], X[4], D[4];
+            ust_real A0, A1;
+            block_dev(F, i0, j0, bi, bj, P);
+            X[0] = C->p[rep_of(c, C, V)];
+            X[1] = C->p[rep_of(c, C, V + C->n)];
+            X[2] = C->p[rep_of(c, C, V + C->n + 1)];
+            X[3] = C->p[rep_of(c, C, V + 1)];
+            D[0] = P[0][0];
+            D[1] = P[bi][0];
+            D[2] = P[bi][bj];
+            D[3] = P[0][bj];
+            A0 = sarea(D[0], D[1], D[2]);
+            A1 = sarea(D[0], D[2], D[3]);
+            for (a = 0; a <= bi; a++) {
+                for (b = 0; b <= bj; b++) {
+                    size_t fv;
+                    ust_real w0, w1, w2, u0, u1, u2;
+                    ust_vec2 q;
+                    if ((a == 0 || a == bi) && (b == 0 || b == bj)) {
+                        continue;
+                    }
+                    fv = rep_of(c, F, (size_t)(i0 + a) * F->n + j0 + b);
+                    q = P[a][b];
+                    /* barycentric in both triangles; the one the point is most inside */
+                    w0 = w1 = w2 = u0 = u1 = u2 = -1;
+                    if (A0 > 0) {
+                        w0 = sarea(q, D[1], D[2]) / A0;
+                        w1 = sarea(D[0], q, D[2]) / A0;
+                        w2 = 1 - w0 - w1;
+                    }
+                    if (A1 > 0) {
+                        u0 = sarea(q, D[2], D[3]) / A1;
+                        u1 = sarea(D[0], q, D[3]) / A1;
+                        u2 = 1 - u0 - u1;
+                    }
+                    if (!(A0 > 0) && !(A1 > 0)) {
+                        continue;
+                    }
+                    if (usti_min(w0, usti_min(w1, w2)) >= usti_min(u0, usti_min(u1, u2))) {
+                        F->p[fv].x += w0 * X[0].x + w1 * X[1].x + w2 * X[2].x;
+                        F->p[fv].y += w0 * X[0].y + w1 * X[1].y + w2 * X[2].y;
+                    } else {
+                        F->p[fv].x += u0 * X[0].x + u1 * X[2].x + u2 * X[3].x;
+                        F->p[fv].y += u0 * X[0].y + u1 * X[2].y + u2 * X[3].y;
+                    }
+                    wsum[fv] += 1;
+                }
+            }
+        }
+    }
+    for (v = 0; v < N; v++) {
+        uint32_t i = (uint32_t)(v / F->n), j = (uint32_t)(v % F->n);
         if (c->w != 0 && rep_of(c, F, v) != v) {
             continue;
         }
-        np = parents(c, F, C, v, par, wt);
-        for (k = 0; k < np; k++) {
-            p.x += wt[k] * C->p[par[k]].x;
-            p.y += wt[k] * C->p[par[k]].y;
+        if (C->fr[i] >= 0 && C->fc[j] >= 0) {
+            F->p[v] = C->p[rep_of(c, C, (size_t)C->fr[i] * C->n + (uint32_t)C->fc[j])];
+        } else if (wsum[v] > 0) {
+            F->p[v].x /= RF(wsum[v]);
+            F->p[v].y /= RF(wsum[v]);
+        } else {
+            size_t par[3];
+            ust_real wt[3];
+            int np = parents(c, F, C, v, par, wt), k;
+            ust_vec2 p = {0, 0};
+            for (k = 0; k < np; k++) {
+                p.x += wt[k] * C->p[par[k]].x;
+                p.y += wt[k] * C->p[par[k]].y;
+            }
+            F->p[v] = p;
         }
-        F->p[v] = p;
     }
     sync_copies(c, F);
 }
@@ -711,17 +820,14 @@ static ust_real edge_len(const lvl *F, size_t u, size_t v)
 /* Develops the bi x bj block of finer cells at (i0, j0) (bi, bj in {1, 2}) into the plane
  * and returns the coarse cell's diagonal, the reference areas of its two triangles (finer
  * areas split by the diagonal in the development) and the centre vertex's weights. */
-static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
-                  ust_real *diag, ust_real *alo, ust_real *aup, float cw[3])
+static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                      ust_vec2 P[3][3])
 {
-    ust_vec2 P[3][3];
     bool placed[3][3];
     uint32_t a, b, pass;
     size_t n = F->n;
-    ust_real lo = 0, up = 0;
-    ust_vec2 d;
     memset(placed, 0, sizeof placed);
-    memset(P, 0, sizeof P);
+    memset(P, 0, 9 * sizeof(ust_vec2));
     placed[0][0] = true;
     P[1][0].x = REF(F, (size_t)i0 * n + j0, R_LI);
     placed[1][0] = true;
@@ -751,6 +857,17 @@ static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t 
             }
         }
     }
+}
+
+static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                  ust_real *diag, ust_real *alo, ust_real *aup, float cw[3])
+{
+    ust_vec2 P[3][3];
+    uint32_t a, b;
+    size_t n = F->n;
+    ust_real lo = 0, up = 0;
+    ust_vec2 d;
+    block_dev(F, i0, j0, bi, bj, P);
     d = P[bi][bj];
     *diag = usti_sqrt(d.x * d.x + d.y * d.y);
     for (a = 0; a < bi; a++) {
@@ -884,8 +1001,8 @@ static size_t level_bytes(const plan *pl, int l)
     size_t N = (size_t)pl->m[l] * pl->n[l], s = 0;
     s += ust_arena_cost(N * NREF * sizeof(float));
     if (l > 0) {
-        s += 2 * (ust_arena_cost(pl->m[l] * sizeof(uint32_t)) +
-                  ust_arena_cost(pl->n[l] * sizeof(uint32_t)));
+        s += ust_arena_cost(pl->m[l] * sizeof(uint32_t)) +
+             ust_arena_cost(pl->n[l] * sizeof(uint32_t));
         s += ust_arena_cost(pl->m[l - 1] * sizeof(int32_t));
         s += ust_arena_cost(pl->n[l - 1] * sizeof(int32_t));
         s += ust_arena_cost(N * 3 * sizeof(float));
@@ -893,15 +1010,39 @@ static size_t level_bytes(const plan *pl, int l)
     return s;
 }
 
+/* The base level: the coarsest whose sides are both at least BASE_SIDE (level 0 if the grid
+ * is smaller). The full method runs there; each finer level is then interpolated from the
+ * one below and only polished. */
+static int base_of(const plan *pl)
+{
+    int K = 0;
+    while (K + 1 < pl->nl && pl->m[K + 1] >= BASE_SIDE && pl->n[K + 1] >= BASE_SIDE) {
+        K++;
+    }
+    return K;
+}
+
+/* Bytes of the stage 3 temporaries with level b as the base. */
+static size_t poisson_bytes(const plan *pl, int b)
+{
+    size_t s = ust_arena_cost((size_t)pl->m[b] * pl->n[b] * sizeof(ust_real));
+    int l;
+    for (l = b + 1; l < pl->nl; l++) {
+        s += 2 * ust_arena_cost((size_t)pl->m[l] * pl->n[l] * sizeof(float));
+    }
+    return s;
+}
+
 size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
 {
     plan pl;
-    size_t lev = 0, fas = 0, poi = 0, N0, head, body, st;
-    int l;
+    size_t lev = 0, keep = 0, fas = 0, ph, N0, head, body, st;
+    int l, K;
     if (m < 2 || n < 2) {
         return 0;
     }
     make_plan(m, n, &pl);
+    K = base_of(&pl);
     N0 = (size_t)m * n;
     head = ust_arena_cost(sizeof(rctx));
     st = usti_develop_find_starts_scratch_size(m, n) + ust_arena_cost(N0);
@@ -909,24 +1050,37 @@ size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
     for (l = 0; l < pl.nl; l++) {
         lev += level_bytes(&pl, l);
     }
+    /* kept through stages 2 to 5: coarse positions, the row buffers of stage 3 */
     for (l = 1; l < pl.nl; l++) {
-        size_t N = (size_t)pl.m[l] * pl.n[l];
-        fas += ust_arena_cost(N * sizeof(ust_vec2)) + ust_arena_cost(N * 2 * sizeof(float));
+        keep += ust_arena_cost((size_t)pl.m[l] * pl.n[l] * sizeof(ust_vec2));
     }
-    poi = ust_arena_cost(2 * (size_t)n * sizeof(ust_vec2)) +
-          ust_arena_cost(3 * (size_t)n * sizeof(ust_vec2)) +
-          2 * ust_arena_cost((size_t)m * sizeof(ust_real));
-    for (l = 0; l < pl.nl; l++) {
-        size_t N = (size_t)pl.m[l] * pl.n[l];
-        poi += l == 0 ? ust_arena_cost(N * sizeof(ust_real))
-                      : 2 * ust_arena_cost(N * sizeof(float));
+    keep += ust_arena_cost(2 * (size_t)n * sizeof(ust_vec2)) +
+            ust_arena_cost(3 * (size_t)n * sizeof(ust_vec2)) +
+            2 * ust_arena_cost((size_t)m * sizeof(ust_real));
+    /* stage 2: the FAS right-hand sides, and an interpolation's weights on top */
+    for (l = K + 1; l < pl.nl; l++) {
+        fas += ust_arena_cost((size_t)pl.m[l] * pl.n[l] * 2 * sizeof(float));
     }
-    body = fas > poi ? fas : poi;
-    body = lev + (st > body ? st : body); /* the report's start search runs on the levels */
+    fas += ust_arena_cost(N0 * sizeof(float));
+    /* stage 3 on the base and on the level above it */
+    ph = poisson_bytes(&pl, K);
+    if (K > 0 && poisson_bytes(&pl, K - 1) > ph) {
+        ph = poisson_bytes(&pl, K - 1);
+    }
+    body = fas > ph ? fas : ph;
+    body = lev + keep + body;
+    body = body > lev + st ? body : lev + st; /* the report's start search runs on the levels */
     return head + (st > body ? st : body);
 }
 
 /* ---- Setup ------------------------------------------------------------------------------ */
+
+/* Area of the triangle with side lengths a, b, c (0 if there is none). */
+static ust_real heron(ust_real a, ust_real b, ust_real c)
+{
+    ust_real q = (a + b + c) * (-a + b + c) * (a - b + c) * (a + b - c);
+    return q > 0 ? UST_R(0.25) * usti_sqrt(q) : 0;
+}
 
 static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_arena *scratch)
 {
@@ -1010,14 +1164,12 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
         C->m = pl.m[l];
         C->n = pl.n[l];
         C->ref = UST_NEW(scratch, float, N * NREF);
-        C->ri0 = UST_NEW(scratch, uint32_t, C->m);
-        C->rj0 = UST_NEW(scratch, uint32_t, C->n);
         C->ri = UST_NEW(scratch, uint32_t, C->m);
         C->rj = UST_NEW(scratch, uint32_t, C->n);
         C->fr = UST_NEW(scratch, int32_t, F->m);
         C->fc = UST_NEW(scratch, int32_t, F->n);
         C->cw = UST_NEW(scratch, float, N * 3);
-        if (C->ref == NULL || C->ri0 == NULL || C->rj0 == NULL || C->ri == NULL || C->rj == NULL ||
+        if (C->ref == NULL || C->ri == NULL || C->rj == NULL ||
             C->fr == NULL || C->fc == NULL || C->cw == NULL) {
             return UST_ENOMEM;
         }
@@ -1051,13 +1203,6 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
             }
         }
         C->fc[C->rj[C->n - 1]] = (int32_t)(C->n - 1);
-        for (I = 0; I < C->m; I++) {
-            C->ri0[I] = l == 1 ? C->ri[I] : F->ri0[C->ri[I]];
-        }
-        for (J = 0; J < C->n; J++) {
-            C->rj0[J] = l == 1 ? C->rj[J] : F->rj0[C->rj[J]];
-        }
-        C->fine = &c->L[0];
         memset(C->ref, 0, N * NREF * sizeof(float));
         for (I = 0; I < C->m; I++) {
             for (J = 0; J < C->n; J++) {
@@ -1094,6 +1239,27 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                     R[R_LD] = (float)dg;
                     R[R_ALO] = (float)lo;
                     R[R_AUP] = (float)up;
+                }
+            }
+        }
+        {
+            for (I = 0; I + 1 < C->m; I++) {
+                for (J = 0; J + 1 < C->n; J++) {
+                    size_t V = (size_t)I * C->n + J;
+                    float *R = &C->ref[V * NREF];
+                    ust_real d = RF(R[R_LD]);
+                    if (R[R_ALO] > 0) {
+                        ust_real h = heron(RF(R[R_LI]), REF(C, V + C->n, R_LJ), d);
+                        if (h > 0) {
+                            R[R_ALO] = (float)h;
+                        }
+                    }
+                    if (R[R_AUP] > 0) {
+                        ust_real h = heron(RF(R[R_LJ]), REF(C, V + 1, R_LI), d);
+                        if (h > 0) {
+                            R[R_AUP] = (float)h;
+                        }
+                    }
                 }
             }
         }
@@ -1447,16 +1613,12 @@ static size_t areas(const lvl *L, ust_real *a3, ust_real *a2, ust_real *err)
     return ok;
 }
 
-/* The blank position of vertex v of level L: its own, or on a coarse level while stage 3
- * runs, that of the finest vertex it stands for. */
+/* The blank position of vertex v of level L (coarser levels than the base hold the base
+ * positions injected). */
 static ust_vec2 pos_of(const rctx *c, const lvl *L, size_t v)
 {
-    const lvl *F;
-    if (L->p != NULL) {
-        return L->p[v];
-    }
-    F = L->fine;
-    return F->p[rep_of(c, F, (size_t)L->ri0[v / L->n] * F->n + L->rj0[v % L->n])];
+    (void)c;
+    return L->p[v];
 }
 
 static ust_real phi_get(const lvl *L, size_t v)
@@ -1806,7 +1968,7 @@ static size_t scan_rows(rctx *c, origin *og, ust_real *tau, ust_real *trow)
  * no triangle keeps less than KEEP_DISPLACE of its area, none flips. */
 static void redistribute(rctx *c)
 {
-    lvl *L = &c->L[0];
+    lvl *L = &c->L[c->base];
     uint32_t m = L->m, n = L->n, i, j;
     size_t N = (size_t)m * n, v, ncp;
     ust_real a3, a2, e0, sc, mean = 0, cnt = 0;
@@ -1824,8 +1986,8 @@ static void redistribute(rctx *c)
         L->p[v].y *= sc;
         L->phi[v] = 0;
     }
-    for (k = 0; k < POISSON_CYCLES; k++) {
-        poisson_vcycle(c, 0);
+    for (k = 0; k < c->pcycles; k++) {
+        poisson_vcycle(c, c->base);
     }
     for (v = 0; v < N; v++) {
         if (c->w == 0 || rep_of(c, L, v) == v) {
@@ -1909,6 +2071,98 @@ static void redistribute(rctx *c)
     }
 }
 
+#ifdef USTI_DEV_PROF
+void usti_dev_lvl(int tag, int l, double len_err, double area_err, size_t where);
+static void lvl_check(const rctx *c, int tag, int l)
+{
+    const lvl *L = &c->L[l];
+    uint32_t m = L->m, n = L->n, i, j;
+    double le = 0, ae = 0;
+    size_t wh = 0;
+    for (i = 0; i < m; i++) {
+        for (j = 0; j < n; j++) {
+            size_t v = (size_t)i * n + j;
+            ust_vec2 P = L->p[v];
+            if (i + 1 < m && REF(L, v, R_LI) > 0) {
+                ust_vec2 Q = L->p[v + n];
+                double d = usti_sqrt((Q.x - P.x) * (Q.x - P.x) + (Q.y - P.y) * (Q.y - P.y));
+                double e = usti_fabs(d / REF(L, v, R_LI) - 1);
+                if (e > le) { le = e; wh = v; }
+            }
+            if (j + 1 < n && REF(L, v, R_LJ) > 0) {
+                ust_vec2 Q = L->p[v + 1];
+                double d = usti_sqrt((Q.x - P.x) * (Q.x - P.x) + (Q.y - P.y) * (Q.y - P.y));
+                double e = usti_fabs(d / REF(L, v, R_LJ) - 1);
+                if (e > le) { le = e; wh = v; }
+            }
+            if (i + 1 < m && j + 1 < n) {
+                if (REF(L, v, R_ALO) > 0) {
+                    double e = usti_fabs(sarea(P, L->p[v + n], L->p[v + n + 1]) / REF(L, v, R_ALO) - 1);
+                    ae = e > ae ? e : ae;
+                }
+                if (REF(L, v, R_AUP) > 0) {
+                    double e = usti_fabs(sarea(P, L->p[v + n + 1], L->p[v + 1]) / REF(L, v, R_AUP) - 1);
+                    ae = e > ae ? e : ae;
+                }
+            }
+        }
+    }
+    usti_dev_lvl(tag, l, le, ae, wh);
+}
+#define LCHECK(tag, l) lvl_check(c, tag, l)
+#else
+#define LCHECK(tag, l) ((void)0)
+#endif
+
+/* ---- The cascade ----------------------------------------------------------------------- */
+
+/* Level l's positions interpolated from level l + 1 (prolong_dev, with its temporary). */
+static ust_status prolong(rctx *c, int l, ust_arena *scratch, ust_diag *diag)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    float *wsum = UST_NEW(scratch, float, (size_t)c->L[l].m * c->L[l].n);
+    if (wsum == NULL) {
+        return ust_arena_oom(scratch, diag, "develop: interpolation");
+    }
+    prolong_dev(c, &c->L[l + 1], &c->L[l], wsum);
+    ust_arena_restore(scratch, mk);
+    return UST_OK;
+}
+
+/* `steps` area redistribution steps (stage 3) on level `base`, each with `cycles` Poisson
+ * V-cycles over the levels below it, whose positions are injected from it first. */
+static ust_status area_steps(rctx *c, int base, int steps, int cycles, ust_arena *scratch,
+                             ust_diag *diag)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    int l, k;
+    c->base = base;
+    c->pcycles = cycles;
+    for (l = base; l < c->nl; l++) {
+        size_t NL = (size_t)c->L[l].m * c->L[l].n;
+        c->L[l].phi = l == base ? UST_NEW(scratch, ust_real, NL) : NULL;
+        c->L[l].phic = l == base ? NULL : UST_NEW(scratch, float, NL);
+        c->L[l].rhs = l == base ? NULL : UST_NEW(scratch, float, NL);
+        if (l == base ? c->L[l].phi == NULL : (c->L[l].phic == NULL || c->L[l].rhs == NULL)) {
+            ust_arena_restore(scratch, mk);
+            return ust_arena_oom(scratch, diag, "develop: area redistribution");
+        }
+    }
+    for (k = 0; k < steps; k++) {
+        for (l = base + 1; l < c->nl; l++) {
+            inject(c, &c->L[l - 1], &c->L[l]);
+        }
+        redistribute(c);
+    }
+    for (l = base; l < c->nl; l++) {
+        c->L[l].phi = NULL;
+        c->L[l].phic = NULL;
+        c->L[l].rhs = NULL;
+    }
+    ust_arena_restore(scratch, mk);
+    return UST_OK;
+}
+
 /* ---- The method ------------------------------------------------------------------------ */
 
 ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_frame *fr,
@@ -1917,12 +2171,12 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
                                size_t starts_cap, size_t *start_count, ust_arena *scratch,
                                ust_diag *diag)
 {
-    ust_arena_mark m0 = ust_arena_save(scratch), m1;
+    ust_arena_mark m0 = ust_arena_save(scratch), m1, m2;
     rctx *c;
     unsigned char *plateau;
     size_t N = (size_t)g->m * g->n, nstart = 0, nplat = 0, v, s0;
     ust_status st;
-    int l, k;
+    int l, k, K;
     c = UST_NEW(scratch, rctx, 1);
     if (c == NULL) {
         st = ust_arena_oom(scratch, diag, "develop");
@@ -1945,18 +2199,40 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         st = ust_arena_oom(scratch, diag, "develop");
         goto fail;
     }
+    PROF(0, NULL);
     st = build_levels(c, g, pos, scratch);
     if (st != UST_OK) {
         (void)ust_arena_oom(scratch, diag, "develop: grid hierarchy");
         goto fail;
     }
-    /* ---- stage 2: full multigrid on the balanced energy */
+    PROF(1, NULL);
+    /* ---- stage 2: full multigrid on the balanced energy, coarsest level to the base */
     m1 = ust_arena_save(scratch);
+    {
+        plan pl;
+        make_plan(g->m, g->n, &pl);
+        K = base_of(&pl);
+    }
     for (l = 1; l < c->nl; l++) {
         size_t NC = (size_t)c->L[l].m * c->L[l].n;
         c->L[l].p = UST_NEW(scratch, ust_vec2, NC);
-        c->L[l].tau_buf = UST_NEW(scratch, float, 2 * NC);
-        if (c->L[l].p == NULL || c->L[l].tau_buf == NULL) {
+        if (c->L[l].p == NULL) {
+            st = ust_arena_oom(scratch, diag, "develop: multigrid");
+            goto fail;
+        }
+    }
+    c->rowbuf = UST_NEW(scratch, ust_vec2, 2 * (size_t)g->n);
+    c->rowd = UST_NEW(scratch, ust_vec2, 3 * (size_t)g->n);
+    c->trow = UST_NEW(scratch, ust_real, g->m);
+    c->tau_row = UST_NEW(scratch, ust_real, g->m);
+    if (c->rowbuf == NULL || c->rowd == NULL || c->trow == NULL || c->tau_row == NULL) {
+        st = ust_arena_oom(scratch, diag, "develop: area redistribution");
+        goto fail;
+    }
+    m2 = ust_arena_save(scratch);
+    for (l = K + 1; l < c->nl; l++) {
+        c->L[l].tau_buf = UST_NEW(scratch, float, 2 * (size_t)c->L[l].m * c->L[l].n);
+        if (c->L[l].tau_buf == NULL) {
             st = ust_arena_oom(scratch, diag, "develop: multigrid");
             goto fail;
         }
@@ -2006,50 +2282,62 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     }
     c->wa = W_AREA_F0;
     coarse_solve(c, &c->L[c->nl - 1]);
-    for (l = c->nl - 2; l >= 0; l--) {
-        int cyc, ncyc = l == 0 ? FMG_CYCLES_FINE : l == 1 ? FMG_CYCLES_1 : FMG_CYCLES;
-        prolong_positions(c, &c->L[l + 1], &c->L[l]);
-        c->L[l].tau = NULL;
+    LCHECK(0, c->nl - 1);
+    PROF(2, NULL);
+    for (l = c->nl - 2; l >= K; l--) {
+        int cyc, ncyc = l == K ? FMG_CYCLES_BASE : FMG_CYCLES;
+        st = prolong(c, l, scratch, diag);
+        if (st != UST_OK) {
+            goto fail;
+        }
+        LCHECK(1, l);
         for (cyc = 0; cyc < ncyc; cyc++) {
             vcycle(c, l);
         }
+        LCHECK(2, l);
     }
     for (l = 0; l < c->nl; l++) {
         c->L[l].tau = NULL;
         c->L[l].tau_buf = NULL;
-        if (l > 0) {
-            c->L[l].p = NULL; /* released: stage 3 reads the finest positions */
-        }
     }
-    ust_arena_restore(scratch, m1);
-    /* ---- stage 3: area redistribution */
-    c->rowbuf = UST_NEW(scratch, ust_vec2, 2 * (size_t)g->n);
-    c->rowd = UST_NEW(scratch, ust_vec2, 3 * (size_t)g->n);
-    c->trow = UST_NEW(scratch, ust_real, g->m);
-    c->tau_row = UST_NEW(scratch, ust_real, g->m);
-    if (c->rowbuf == NULL || c->rowd == NULL || c->trow == NULL || c->tau_row == NULL) {
-        st = ust_arena_oom(scratch, diag, "develop: area redistribution");
+    ust_arena_restore(scratch, m2);
+    PROF(3, NULL);
+    /* ---- stages 3 and 4 on the base level: area redistribution and polishing */
+    st = area_steps(c, K, POISSON_STEPS, POISSON_CYCLES, scratch, diag);
+    if (st != UST_OK) {
         goto fail;
     }
-    for (l = 0; l < c->nl; l++) {
-        size_t NL = (size_t)c->L[l].m * c->L[l].n;
-        c->L[l].phi = l == 0 ? UST_NEW(scratch, ust_real, NL) : NULL;
-        c->L[l].phic = l == 0 ? NULL : UST_NEW(scratch, float, NL);
-        c->L[l].rhs = l == 0 ? NULL : UST_NEW(scratch, float, NL);
-        if (l == 0 ? c->L[l].phi == NULL : (c->L[l].phic == NULL || c->L[l].rhs == NULL)) {
-            st = ust_arena_oom(scratch, diag, "develop: area redistribution");
-            goto fail;
-        }
-    }
-    for (k = 0; k < POISSON_STEPS; k++) {
-        redistribute(c);
-    }
-    ust_arena_restore(scratch, m1);
-    /* ---- stage 4: area polishing */
+    PROF(4, K == 0 ? pos : NULL);
     c->wa = W_AREA_POLISH;
     for (k = 0; k < o->sweeps; k++) {
-        sweep_skip(c, &c->L[0], k & 1, POLISH_SKIP);
+        sweep_skip(c, &c->L[K], k & 1, POLISH_SKIP);
     }
+    PROF(5, K == 0 ? pos : NULL);
+    /* ---- stage 5: the finer levels, each interpolated from the one below and polished */
+    for (l = K - 1; l >= 0; l--) {
+        int sw = l == K - 1 ? o->sweeps : (o->sweeps + 3) / 4;
+        st = prolong(c, l, scratch, diag);
+        if (st != UST_OK) {
+            goto fail;
+        }
+        PROF(6, l == 0 ? pos : NULL);
+        if (l == K - 1) {
+            st = area_steps(c, l, 1, 1, scratch, diag);
+            if (st != UST_OK) {
+                goto fail;
+            }
+        }
+        PROF(7, l == 0 ? pos : NULL);
+        c->wa = W_AREA_POLISH;
+        for (k = 0; k < sw; k++) {
+            sweep_skip(c, &c->L[l], k & 1, POLISH_SKIP);
+        }
+        PROF(8, l == 0 ? pos : NULL);
+    }
+    for (l = 1; l < c->nl; l++) {
+        c->L[l].p = NULL;
+    }
+    ust_arena_restore(scratch, m1);
     /* ---- report: the cases, with the first start's plateau marked again (its marks were
      * not kept through the method, to save a byte per vertex) */
     ust_arena_restore(scratch, m1);
@@ -2083,6 +2371,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         case_count[UST_CASE_START]++;
     }
     *start_count = nstart;
+    PROF(9, NULL);
     ust_arena_restore(scratch, m0);
     return UST_OK;
 fail:
