@@ -612,6 +612,21 @@ static float select_kth(const float *x, size_t n, size_t k, uint32_t *hist)
     }
 }
 
+/* ---- Compensated sums ------------------------------------------------------------------ *
+ * Area totals add m n terms: a plain float sum drifts by about sqrt(m n) units in the last
+ * place, which is more than the float build's blank-to-part area agreement. Kahan's
+ * compensated sum keeps them to a few units (deterministic with -ffp-contract=off). */
+typedef struct ksum {
+    ust_real s, c;
+} ksum;
+
+static void ksum_add(ksum *k, ust_real x)
+{
+    ust_real y = x - k->c, t = k->s + y;
+    k->c = (t - k->s) - y;
+    k->s = t;
+}
+
 /* ---- Placement of a robust blank -------------------------------------------------------- */
 
 /* Scales pos to area `want` about the origin, mirrors it when the part is clockwise seen
@@ -711,6 +726,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     ust_vec2 *pos, *outl;
     size_t *starts;
     ust_real lo[3], hi[3], diagl, a3 = 0, a2 = 0, sproj = 0, mean, tol;
+    ksum ka3 = {0, 0}, ka2 = {0, 0};
     ust_real p99 = 0, emax = 0, per = 0;
     ust_vec2 bmin, bmax;
     ust_status st;
@@ -765,11 +781,12 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             ust_vec3 P = g->pos[a];
             ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
             ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
-            a3 += UST_R(0.5) *
-                  (usti_v3_len(usti_v3_cross(u, w)) + usti_v3_len(usti_v3_cross(w, x)));
+            ksum_add(&ka3, UST_R(0.5) * (usti_v3_len(usti_v3_cross(u, w)) +
+                                         usti_v3_len(usti_v3_cross(w, x))));
             sproj += usti_v3_dot(usti_v3_add(usti_v3_cross(u, w), usti_v3_cross(w, x)), fr.d);
         }
     }
+    a3 = ka3.s;
     mean = a3 / (ust_real)T;
     if (!(mean > 0) || !usti_isfinite(a3)) {
         return ust_diag_set(diag, UST_EDEGEN, "develop: the grid has no area (every triangle "
@@ -828,7 +845,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
         /* exact total area, mirror, placement under the punch face */
         unsigned char *reg = UST_NEW(scratch, unsigned char, N);
         size_t cnt = 0, np = 0;
-        ust_real s2 = 0, s3 = 0;
+        ksum k2 = {0, 0}, k3 = {0, 0};
         if (reg == NULL) {
             st = ust_arena_oom(scratch, diag, "develop: placement");
             goto fail;
@@ -844,14 +861,14 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
                 const ust_vec2 *pa = &pos[a], *pb = &pos[a + n], *pc = &pos[a + n + 1];
                 const ust_vec2 *pd = &pos[a + 1];
                 if (t0 > tol) {
-                    s3 += t0;
-                    s2 += UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
-                                        (pb->y - pa->y) * (pc->x - pa->x));
+                    ksum_add(&k3, t0);
+                    ksum_add(&k2, UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
+                                                (pb->y - pa->y) * (pc->x - pa->x)));
                 }
                 if (t1 > tol) {
-                    s3 += t1;
-                    s2 += UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
-                                        (pc->y - pa->y) * (pd->x - pa->x));
+                    ksum_add(&k3, t1);
+                    ksum_add(&k2, UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
+                                                (pc->y - pa->y) * (pd->x - pa->x)));
                 }
             }
         }
@@ -864,7 +881,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
         if (np < 3) {
             grow_region(welds, m, n, starts[0], reg);
         }
-        place(g, &fr, pos, s2 > 0 ? usti_sqrt(s3 / s2) : 1, sigma, reg);
+        place(g, &fr, pos, k2.s > 0 ? usti_sqrt(k3.s / k2.s) : 1, sigma, reg);
         ust_arena_restore(scratch, ms);
     }
     err = UST_NEW(scratch, float, T);
@@ -872,7 +889,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
         st = ust_arena_oom(scratch, diag, "develop: statistics");
         goto fail;
     }
-    a3 = 0;
+    ka3.s = ka3.c = 0;
     for (i = 0; i + 1 < m; i++) {
         for (j = 0; j + 1 < n; j++) {
             size_t a = (size_t)i * n + j, tv[2][3];
@@ -893,8 +910,8 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
                     ndeg++;
                     continue;
                 }
-                a3 += A3;
-                a2 += A2;
+                ksum_add(&ka3, A3);
+                ksum_add(&ka2, A2);
                 nflip += A2 <= 0;
                 e = usti_fabs(A2 / A3 - 1);
                 emax = usti_max(emax, e);
@@ -902,6 +919,8 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             }
         }
     }
+    a3 = ka3.s;
+    a2 = ka2.s;
     if (nt > 0) {
         uint32_t *hist = UST_NEW(scratch, uint32_t, 256);
         size_t k = (size_t)usti_floor(UST_R(0.99) * (ust_real)nt);
@@ -972,106 +991,8 @@ fail:
     return st;
 }
 
-/* ---- Retry on the transposed grid --------------------------------------------------------
- * The robust method's multigrid sweeps and its front order follow the grid's index order, and
- * on some parameterisations (a CAD dome with its pole on a v edge and its seam in u) the
- * first run folds. Swapping i and j changes that order and the diagonal of every cell, so a
- * folded or badly distorted robust result is developed once more on the transposed grid and
- * the better of the two is kept (fewer flipped triangles, then the smaller 99th percentile
- * of |A2/A3 - 1|). Cost: only when the first result is poor; scratch then holds the
- * transposed grid (24 to 48 bytes per vertex) for the second run. */
-
-#define DEVELOP_RETRY_P99 UST_R(0.05)
-
-static uint32_t transpose_flags(uint32_t f)
-{
-    uint32_t t = 0;
-    t |= (f & UST_GRID_COLLAPSED_U0) ? UST_GRID_COLLAPSED_V0 : 0u;
-    t |= (f & UST_GRID_COLLAPSED_U1) ? UST_GRID_COLLAPSED_V1 : 0u;
-    t |= (f & UST_GRID_COLLAPSED_V0) ? UST_GRID_COLLAPSED_U0 : 0u;
-    t |= (f & UST_GRID_COLLAPSED_V1) ? UST_GRID_COLLAPSED_U1 : 0u;
-    t |= (f & UST_GRID_SEAM_U) ? UST_GRID_SEAM_V : 0u;
-    t |= (f & UST_GRID_SEAM_V) ? UST_GRID_SEAM_U : 0u;
-    return t;
-}
-
-static bool blank_better(const ust_blank *a, const ust_blank *b)
-{
-    if (a->flipped_triangles != b->flipped_triangles) {
-        return a->flipped_triangles < b->flipped_triangles;
-    }
-    return a->tri_err_p99 < b->tri_err_p99;
-}
-
 ust_status ust_develop(const ust_grid *g, const ust_develop_opts *o, ust_blank *b,
                        ust_arena *out, ust_arena *scratch, ust_diag *diag)
 {
-    ust_blank first, second;
-    ust_arena_mark after_first, ms;
-    ust_grid gt;
-    uint32_t m, n, i, j;
-    size_t k;
-    ust_status st = develop_once(g, o, &first, out, scratch, diag);
-    if (st != UST_OK) {
-        return st;
-    }
-    if (first.method != UST_DEVELOP_ROBUST ||
-        (first.flipped_triangles == 0 && first.tri_err_p99 <= DEVELOP_RETRY_P99)) {
-        *b = first;
-        return UST_OK;
-    }
-    m = g->m;
-    n = g->n;
-    after_first = ust_arena_save(out);
-    ms = ust_arena_save(scratch);
-    gt = *g;
-    gt.m = n;
-    gt.n = m;
-    gt.u0 = g->v0;
-    gt.u1 = g->v1;
-    gt.v0 = g->u0;
-    gt.v1 = g->u1;
-    gt.flags = transpose_flags(g->flags);
-    gt.pos = UST_NEW(scratch, ust_vec3, (size_t)m * n);
-    gt.nrm = g->nrm != NULL ? UST_NEW(scratch, ust_vec3, (size_t)m * n) : NULL;
-    if (gt.pos == NULL || (g->nrm != NULL && gt.nrm == NULL)) {
-        /* Out of memory for the retry: the first result stands. */
-        ust_arena_restore(scratch, ms);
-        *b = first;
-        return UST_OK;
-    }
-    for (i = 0; i < m; i++) {
-        for (j = 0; j < n; j++) {
-            gt.pos[(size_t)j * m + i] = g->pos[(size_t)i * n + j];
-            if (gt.nrm != NULL) {
-                gt.nrm[(size_t)j * m + i] = g->nrm[(size_t)i * n + j];
-            }
-        }
-    }
-    if (develop_once(&gt, o, &second, out, scratch, NULL) == UST_OK &&
-        blank_better(&second, &first) && second.outline_count <= outline_cap(m, n) &&
-        second.start_count <= UST_DEVELOP_STARTS_MAX) {
-        /* Keep the second: its positions back in the original order, into the first's
-         * buffers (allocated before it), then release the second's. */
-        for (i = 0; i < m; i++) {
-            for (j = 0; j < n; j++) {
-                first.pos[(size_t)i * n + j] = second.pos[(size_t)j * m + i];
-            }
-        }
-        memcpy(first.outline, second.outline, second.outline_count * sizeof(ust_vec2));
-        for (k = 0; k < second.start_count; k++) {
-            size_t t = second.starts[k];
-            first.starts[k] = (t % m) * n + t / m;
-        }
-        second.pos = first.pos;
-        second.outline = first.outline;
-        second.starts = first.starts;
-        second.m = m;
-        second.n = n;
-        first = second;
-    }
-    ust_arena_restore(out, after_first);
-    ust_arena_restore(scratch, ms);
-    *b = first;
-    return UST_OK;
+    return develop_once(g, o, b, out, scratch, diag);
 }

@@ -82,9 +82,14 @@
 #define FMG_CYCLES 6      /* V-cycles per level of the full multigrid, coarse levels (cheap:
                            * they shape the blank's large scale, e.g. a cup's roundness) */
 #endif
-#ifndef FMG_CYCLES_BASE
-#define FMG_CYCLES_BASE 3 /* and on the base level */
+#ifndef FMG_CYCLES_1
+#define FMG_CYCLES_1 3    /* on level 1 (a quarter of the finest: not cheap any more) */
 #endif
+#ifndef FMG_CYCLES_FINE
+#define FMG_CYCLES_FINE 1 /* and on the finest level */
+#endif
+/* unfold(): a base shorter than 1e-10 of the other sides is a point */
+#define UNFOLD_DEGEN UST_R(1e-20)
 #ifndef BASE_SIDE
 #define BASE_SIDE 48      /* the base level: the coarsest with both sides >= 48 */
 #endif
@@ -749,22 +754,29 @@ static void inject(const rctx *c, const lvl *F, lvl *C)
 
 /* ---- Coarse reference data: local developments of finer blocks ------------------------- */
 
-/* Places r at distances a from p and b from q, to the left of p -> q. */
+/* Places r at distances a from p and b from q, to the left of p -> q. Lengths that do not
+ * make a triangle (rounding, or a base |pq| near zero at a pole) give the nearest point of
+ * the circle of radius a about p on the line pq, never a non-finite one. */
 static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
 {
-    ust_real ex = q.x - p.x, ey = q.y - p.y, e = usti_sqrt(ex * ex + ey * ey), x, h;
+    ust_real ex = q.x - p.x, ey = q.y - p.y, E = ex * ex + ey * ey, iE, s, t;
     ust_vec2 r = p;
-    if (!(e > 0)) {
+    if (!(E > UNFOLD_DEGEN * (a * a + b * b))) {
         r.x += a;
         return r;
     }
-    x = (a * a - b * b + e * e) / (2 * e);
-    h = a * a - x * x;
-    h = h > 0 ? usti_sqrt(h) : 0;
-    ex /= e;
-    ey /= e;
-    r.x = p.x + ex * x - ey * h;
-    r.y = p.y + ey * x + ex * h;
+    iE = UST_R(1.0) / E;
+    s = UST_R(0.5) * (a * a - b * b + E) * iE; /* along pq, in units of |pq| */
+    t = a * a * iE - s * s;                     /* across, squared */
+    if (t > 0) {
+        t = usti_sqrt(t);
+    } else {
+        t = usti_sqrt(a * a * iE);
+        s = s < 0 ? -t : t;
+        t = 0;
+    }
+    r.x = p.x + s * ex - t * ey;
+    r.y = p.y + s * ey + t * ex;
     return r;
 }
 
@@ -825,13 +837,19 @@ static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint3
 {
     bool placed[3][3];
     uint32_t a, b, pass;
-    size_t n = F->n;
+    size_t n = F->n, v0 = (size_t)i0 * n + j0;
     memset(placed, 0, sizeof placed);
     memset(P, 0, 9 * sizeof(ust_vec2));
     placed[0][0] = true;
-    P[1][0].x = REF(F, (size_t)i0 * n + j0, R_LI);
-    placed[1][0] = true;
-    for (pass = 0; pass < 3; pass++) {
+    /* the first edge of the block that is not a welded (zero-length) one */
+    if (REF(F, v0, R_LI) > 0 || !(REF(F, v0, R_LJ) > 0)) {
+        P[1][0].x = REF(F, v0, R_LI);
+        placed[1][0] = true;
+    } else {
+        P[0][1].x = REF(F, v0, R_LJ);
+        placed[0][1] = true;
+    }
+    for (pass = 0; pass < 4; pass++) {
         for (a = 0; a < bi; a++) {
             for (b = 0; b < bj; b++) {
                 uint32_t T[2][3][2];
@@ -844,14 +862,24 @@ static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint3
                     for (k = 0; k < 3; k++) {
                         const uint32_t *p = T[t][k], *q = T[t][(k + 1) % 3];
                         const uint32_t *r = T[t][(k + 2) % 3];
-                        if (placed[p[0]][p[1]] && placed[q[0]][q[1]] && !placed[r[0]][r[1]]) {
-                            size_t vp = (size_t)(i0 + p[0]) * n + j0 + p[1];
-                            size_t vq = (size_t)(i0 + q[0]) * n + j0 + q[1];
-                            size_t vr = (size_t)(i0 + r[0]) * n + j0 + r[1];
-                            P[r[0]][r[1]] = unfold(P[p[0]][p[1]], P[q[0]][q[1]],
-                                                   edge_len(F, vp, vr), edge_len(F, vq, vr));
-                            placed[r[0]][r[1]] = true;
+                        ust_vec2 pp = P[p[0]][p[1]], pq = P[q[0]][q[1]];
+                        size_t vp, vq, vr;
+                        ust_real lp, lq;
+                        if (!placed[p[0]][p[1]] || !placed[q[0]][q[1]] || placed[r[0]][r[1]]) {
+                            continue;
                         }
+                        vp = (size_t)(i0 + p[0]) * n + j0 + p[1];
+                        vq = (size_t)(i0 + q[0]) * n + j0 + q[1];
+                        vr = (size_t)(i0 + r[0]) * n + j0 + r[1];
+                        lp = edge_len(F, vp, vr);
+                        lq = edge_len(F, vq, vr);
+                        /* a welded base (two corners at one point) fixes no direction */
+                        if (!((pq.x - pp.x) * (pq.x - pp.x) + (pq.y - pp.y) * (pq.y - pp.y) >
+                              UNFOLD_DEGEN * (lp * lp + lq * lq))) {
+                            continue;
+                        }
+                        P[r[0]][r[1]] = unfold(pp, pq, lp, lq);
+                        placed[r[0]][r[1]] = true;
                     }
                 }
             }
@@ -959,12 +987,26 @@ static ust_real chord(const lvl *F, size_t v, int ka, int kb)
 
 /* The coarse index set of a side of nf vertices: every other one, the single odd cell (if
  * the cell count is odd) in the middle. Returns the coarse count. */
+static uint32_t coarse_count(uint32_t nf)
+{
+    uint32_t nc = nf / 2 + 1;
+    return nc < COARSE_SIDE ? COARSE_SIDE : nc;
+}
+
 static uint32_t coarse_side(uint32_t nf, uint32_t *idx)
 {
-    uint32_t c = nf - 1, C = (c + 1) / 2, k, odd = c & 1u, mid = C / 2;
+    uint32_t c = nf - 1, C = coarse_count(nf) - 1, k, odd = c & 1u, mid = C / 2;
     idx[0] = 0;
-    for (k = 0; k < C; k++) {
-        idx[k + 1] = idx[k] + ((odd != 0 && k == mid) ? 1u : 2u);
+    if (2 * C == c || 2 * C == c + 1) {
+        for (k = 0; k < C; k++) {
+            idx[k + 1] = idx[k] + ((odd != 0 && k == mid) ? 1u : 2u);
+        }
+    } else {
+        /* the last coarsening, to COARSE_SIDE: c - C double cells spread evenly */
+        uint32_t D = c - C;
+        for (k = 0; k < C; k++) {
+            idx[k + 1] = idx[k] + 1u + ((k + 1) * D / C - k * D / C);
+        }
     }
     return C + 1;
 }
@@ -984,8 +1026,8 @@ static void make_plan(uint32_t m, uint32_t n, plan *pl)
     pl->nl = 1;
     while (pl->nl < LEVELS_MAX) {
         uint32_t pm = pl->m[pl->nl - 1], pn = pl->n[pl->nl - 1];
-        uint32_t cm = pm > COARSE_SIDE ? (pm - 1 + 1) / 2 + 1 : pm;
-        uint32_t cn = pn > COARSE_SIDE ? (pn - 1 + 1) / 2 + 1 : pn;
+        uint32_t cm = pm > COARSE_SIDE ? coarse_count(pm) : pm;
+        uint32_t cn = pn > COARSE_SIDE ? coarse_count(pn) : pn;
         if (cm == pm && cn == pn) {
             break;
         }
@@ -1140,8 +1182,20 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                 R[R_AUP] = 0;
             }
         }
-        /* a triangle with two welded corners has no area in the blank */
+        /* a triangle with two welded corners has no area in the blank, an edge between
+         * two copies of a welded vertex no length */
         if (c->w != 0) {
+            for (i = 0; i < L->m; i++) {
+                for (j = 0; j < L->n; j++) {
+                    size_t a = (size_t)i * L->n + j, ra = rep_of(c, L, a);
+                    if (i + 1 < L->m && rep_of(c, L, a + L->n) == ra) {
+                        L->ref[a * NREF + R_LI] = 0;
+                    }
+                    if (j + 1 < L->n && rep_of(c, L, a + 1) == ra) {
+                        L->ref[a * NREF + R_LJ] = 0;
+                    }
+                }
+            }
             for (i = 0; i + 1 < L->m; i++) {
                 for (j = 0; j + 1 < L->n; j++) {
                     size_t a = (size_t)i * L->n + j, ra = rep_of(c, L, a);
@@ -1211,11 +1265,12 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                 C->cw[V * 3] = -1;
                 C->cw[V * 3 + 1] = 0;
                 C->cw[V * 3 + 2] = 0;
-                if (I + 1 < C->m) {
+                /* edges between copies of one welded vertex have no length */
+                if (I + 1 < C->m && rep_of(c, C, V + C->n) != rep_of(c, C, V)) {
                     R[R_LI] = (float)(C->ri[I + 1] - C->ri[I] == 2 ? chord(F, fv + F->n, 4, 0)
                                                                    : REF(F, fv, R_LI));
                 }
-                if (J + 1 < C->n) {
+                if (J + 1 < C->n && rep_of(c, C, V + 1) != rep_of(c, C, V)) {
                     R[R_LJ] = (float)(C->rj[J + 1] - C->rj[J] == 2 ? chord(F, fv + 1, 6, 2)
                                                                    : REF(F, fv, R_LJ));
                 }
@@ -2110,8 +2165,11 @@ static void lvl_check(const rctx *c, int tag, int l)
     usti_dev_lvl(tag, l, le, ae, wh);
 }
 #define LCHECK(tag, l) lvl_check(c, tag, l)
+void usti_dev_dump(int tag, uint32_t m, uint32_t n, const ust_vec2 *p, const float *ref);
+#define DUMP(tag, L) usti_dev_dump(tag, (L)->m, (L)->n, (L)->p, (L)->ref)
 #else
 #define LCHECK(tag, l) ((void)0)
+#define DUMP(tag, L) ((void)0)
 #endif
 
 /* ---- The cascade ----------------------------------------------------------------------- */
@@ -2206,6 +2264,17 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         goto fail;
     }
     PROF(1, NULL);
+#ifdef USTI_DEV_PROF
+    for (l = 0; l < c->nl; l++) {
+        size_t NL = (size_t)c->L[l].m * c->L[l].n, q;
+        for (q = 0; q < NL * NREF; q++) {
+            if (!usti_isfinite(RF(c->L[l].ref[q])) || RF(c->L[l].ref[q]) < 0 || RF(c->L[l].ref[q]) > 1e6) {
+                usti_dev_lvl(100 + (int)(q % NREF), l, (double)(q / NREF / c->L[l].n), (double)(q / NREF % c->L[l].n), q / NREF);
+                break;
+            }
+        }
+    }
+#endif
     /* ---- stage 2: full multigrid on the balanced energy, coarsest level to the base */
     m1 = ust_arena_save(scratch);
     {
@@ -2260,32 +2329,36 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
                 best = v;
             }
         }
-        /* the better of two guesses (fewest flipped triangles, then lowest energy): the
-         * rigid unfolding, exact for developable parts, and geodesic polar coordinates,
-         * which never close a ring wrongly (a cup's wall) */
+        /* the better solution (fewest flipped triangles, then lowest energy) from two
+         * guesses: the rigid unfolding, exact for developable parts, and geodesic polar
+         * coordinates, which never close a ring wrongly (a cup's wall) */
         c->wa = W_AREA_F0;
         {
             ust_vec2 keep[COARSE_SIDE * COARSE_SIDE];
             ust_real e1 = UST_REAL_MAX, e2;
             size_t f1 = (size_t)-1, f2;
             if (march_guess(c, C, proj, best)) {
+                DUMP(1, C);
+                coarse_solve(c, C);
                 f1 = total_energy(c, C, &e1);
                 memcpy(keep, C->p, NC * sizeof(ust_vec2));
+                DUMP(3, C);
             }
             polar_guess(c, C, proj, best);
             sync_copies(c, C);
+            DUMP(2, C);
+            coarse_solve(c, C);
             f2 = total_energy(c, C, &e2);
+            DUMP(4, C);
             if (better(f1, e1, f2, e2)) {
                 memcpy(C->p, keep, NC * sizeof(ust_vec2));
             }
         }
     }
-    c->wa = W_AREA_F0;
-    coarse_solve(c, &c->L[c->nl - 1]);
     LCHECK(0, c->nl - 1);
     PROF(2, NULL);
     for (l = c->nl - 2; l >= K; l--) {
-        int cyc, ncyc = l == K ? FMG_CYCLES_BASE : FMG_CYCLES;
+        int cyc, ncyc = l == 0 ? FMG_CYCLES_FINE : l == 1 ? FMG_CYCLES_1 : FMG_CYCLES;
         st = prolong(c, l, scratch, diag);
         if (st != UST_OK) {
             goto fail;
