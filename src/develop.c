@@ -117,9 +117,21 @@ static uint32_t detect_welds(const ust_grid *g, ust_real tol)
     return f;
 }
 
+/* A revolved part whose grid has two distinct vertices round its seam (3 wide): each ring
+ * is two opposite points, so the grid is a cross-section through the axis covered twice,
+ * not an approximation of the part, and its disc cannot be laid flat (the two sectors
+ * round the pole would lie on the same side of their common edges). */
+static ust_status narrow_seam(uint32_t m, uint32_t n, ust_diag *diag)
+{
+    return ust_diag_set(diag, UST_EDEGEN, "develop: a %ux%u grid has only two distinct points "
+                                          "round its closed seam; a revolved part needs at "
+                                          "least 4 grid lines round it", (unsigned)m,
+                        (unsigned)n);
+}
+
 /* Which of the flags are welded (the disc rule of ust_develop); UST_EDEGEN for a closed
- * surface. */
-static ust_status choose_welds(uint32_t f, uint32_t *w, ust_diag *diag)
+ * surface or a seam too narrow (narrow_seam). */
+static ust_status choose_welds(uint32_t f, uint32_t m, uint32_t n, uint32_t *w, ust_diag *diag)
 {
     uint32_t poles_u = f & (UST_GRID_COLLAPSED_U0 | UST_GRID_COLLAPSED_U1);
     uint32_t poles_v = f & (UST_GRID_COLLAPSED_V0 | UST_GRID_COLLAPSED_V1);
@@ -134,6 +146,9 @@ static ust_status choose_welds(uint32_t f, uint32_t *w, ust_diag *diag)
                                                   "poles) has no boundary to develop");
         }
         if (poles_u != 0) {
+            if (n <= 3) {
+                return narrow_seam(m, n, diag);
+            }
             r |= UST_GRID_SEAM_V;
         }
     }
@@ -143,6 +158,9 @@ static ust_status choose_welds(uint32_t f, uint32_t *w, ust_diag *diag)
                                                   "poles) has no boundary to develop");
         }
         if (poles_v != 0) {
+            if (m <= 3) {
+                return narrow_seam(m, n, diag);
+            }
             r |= UST_GRID_SEAM_U;
         }
     }
@@ -793,7 +811,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
                                               "is degenerate)");
     }
     flags = g->flags != 0 ? g->flags : detect_welds(g, diagl * UST_DEVELOP_WELD_REL);
-    st = choose_welds(flags, &welds, diag);
+    st = choose_welds(flags, m, n, &welds, diag);
     if (st != UST_OK) {
         return st;
     }

@@ -620,6 +620,59 @@ void test_develop_tube_cut(ustt *t)
     CHECK(b.pos[0].x != b.pos[n - 1].x || b.pos[0].y != b.pos[n - 1].y);
 }
 
+/* A revolved part on a grid 3 wide round its seam (a pole at one end) has two distinct
+ * points per ring: the grid is the cross-section through the axis covered twice, and no
+ * flat disc has it (it came back with -100 % area and two flipped triangles). It is
+ * refused, in both orientations, with the flags given or detected; 4 wide develops. */
+void test_develop_narrow_seam(ustt *t)
+{
+    static const uint32_t sizes[4][2] = {{3, 3}, {4, 3}, {7, 3}, {5, 4}};
+    int k, tr, fl;
+    for (k = 0; k < 4; k++) {
+        for (tr = 0; tr < 2; tr++) {
+            for (fl = 0; fl < 2; fl++) {
+                ust_grid g, r;
+                ust_blank b;
+                ust_diag d;
+                ust_develop_opts o = ust_develop_opts_default();
+                uint32_t i, j, m = sizes[k][0], n = sizes[k][1];
+                ust_arena_mark mk = ust_arena_save(&t->out);
+                size_t used;
+                CHECK_OK(ustt_shape_grid(USTT_CUP, m, n, &g, &t->out));
+                r = g;
+                if (tr != 0) { /* the pole in a column, the seam in u */
+                    r.m = n;
+                    r.n = m;
+                    r.nrm = NULL;
+                    r.flags = 0;
+                    r.pos = UST_NEW(&t->out, ust_vec3, (size_t)m * n);
+                    CHECK(r.pos != NULL);
+                    for (i = 0; i < m; i++) {
+                        for (j = 0; j < n; j++) {
+                            r.pos[(size_t)j * m + i] = g.pos[(size_t)i * n + j];
+                        }
+                    }
+                }
+                if (fl != 0) {
+                    r.flags = 0;
+                }
+                used = t->out.used;
+                if (n == 3) {
+                    CHECK_ST(ust_develop(&r, &o, &b, &t->out, &t->scratch, &d), UST_EDEGEN);
+                    CHECK(strstr(d.msg, "seam") != NULL);
+                    CHECK(t->out.used == used);
+                } else {
+                    CHECK_OK(develop(t, &r, &b));
+                    CHECK(b.flipped_triangles == 0);
+                    CHECK(dabs((double)b.area_diff_pct) <= TOL_AREA_PCT);
+                    CHECK(b.case_count[UST_CASE_WELD] == (size_t)(n - 1) + (m - 1));
+                }
+                ust_arena_restore(&t->out, mk);
+            }
+        }
+    }
+}
+
 /* ---- Start points ---------------------------------------------------------------- */
 
 void test_develop_starts(ustt *t)
