@@ -125,7 +125,9 @@
 
 #ifdef USTI_DEV_PROF
 void usti_dev_prof(int stage, const ust_vec2 *p);
-#define PROF(k, p) usti_dev_prof(k, p)
+void usti_dev_mem(int stage, size_t hw);
+#define PROF(k, p) (usti_dev_prof(k, p), usti_dev_mem(k, ust_arena_high_water(scratch)), \
+                    ust_arena_reset_high_water(scratch))
 #else
 #define PROF(k, p) ((void)0)
 #endif
@@ -139,8 +141,6 @@ struct lvl {
     uint32_t *rj;    /* ... and of each column */
     int32_t *fr;     /* levels >= 1: per finer row, its row here, or -(I+1) between I, I+1 */
     int32_t *fc;     /* ... per finer column */
-    float *cw;       /* levels >= 1: per cell, the finer centre vertex's weights w0, w1 and
-                      * its triangle (0 lower, 1 upper); w0 < 0 if the cell has no centre */
     float *tau;      /* FAS: 2 per vertex, the coarse-level right-hand side (NULL when
                       * the level is the finest of the current cycle) */
     float *tau_buf;  /* FAS: its storage */
@@ -148,6 +148,8 @@ struct lvl {
                       * is its gradient over triangles a few micrometres wide at a pole) */
     float *phic;     /* Poisson, coarser levels: potential corrections */
     float *rhs;      /* Poisson: right-hand side */
+    uint32_t *rb;    /* levels >= 1: the row of the stage 3 base level of each row ... */
+    uint32_t *cb;    /* ... and its column of each column (set_base) */
 };
 
 typedef struct rctx {
@@ -625,21 +627,13 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
         return 2;
     }
     {
+        /* a cell's centre: the middle of the diagonal its two triangles share */
         uint32_t Il = (uint32_t)(-I - 1), Jl = (uint32_t)(-J - 1);
         size_t cell = (size_t)Il * nc + Jl;
-        const float *w = &C->cw[cell * 3];
-        wt[0] = RF(w[0]);
-        wt[1] = RF(w[1]);
-        wt[2] = 1 - wt[0] - wt[1];
         par[0] = rep_of(c, C, cell);
-        if (w[2] == 0) {
-            par[1] = rep_of(c, C, cell + nc);
-            par[2] = rep_of(c, C, cell + nc + 1);
-        } else {
-            par[1] = rep_of(c, C, cell + nc + 1);
-            par[2] = rep_of(c, C, cell + 1);
-        }
-        return 3;
+        par[1] = rep_of(c, C, cell + nc + 1);
+        wt[0] = wt[1] = UST_R(0.5);
+        return 2;
     }
 }
 
@@ -888,7 +882,7 @@ static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint3
 }
 
 static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
-                  ust_real *diag, ust_real *alo, ust_real *aup, float cw[3])
+                  ust_real *diag, ust_real *alo, ust_real *aup)
 {
     ust_vec2 P[3][3];
     uint32_t a, b;
@@ -911,32 +905,6 @@ static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t 
     }
     *alo = lo;
     *aup = up;
-    cw[0] = -1;
-    cw[1] = 0;
-    cw[2] = 0;
-    if (bi == 2 && bj == 2) {
-        ust_vec2 pa = P[0][0], pb = P[2][0], pc = P[2][2], pd = P[0][2], p = P[1][1];
-        ust_real A;
-        if (sarea(pa, pc, p) <= 0) {
-            A = sarea(pa, pb, pc);
-            if (A > 0) {
-                cw[0] = (float)(sarea(p, pb, pc) / A);
-                cw[1] = (float)(sarea(pa, p, pc) / A);
-            } else {
-                cw[0] = (float)UST_R(0.5), cw[1] = 0;
-            }
-            cw[2] = 0;
-        } else {
-            A = sarea(pa, pc, pd);
-            if (A > 0) {
-                cw[0] = (float)(sarea(p, pc, pd) / A);
-                cw[1] = (float)(sarea(pa, p, pd) / A);
-            } else {
-                cw[0] = (float)UST_R(0.5), cw[1] = 0;
-            }
-            cw[2] = 1;
-        }
-    }
 }
 
 /* The chord from ring neighbour ka to ring neighbour kb of finer vertex v in the
@@ -1043,11 +1011,10 @@ static size_t level_bytes(const plan *pl, int l)
     size_t N = (size_t)pl->m[l] * pl->n[l], s = 0;
     s += ust_arena_cost(N * NREF * sizeof(float));
     if (l > 0) {
-        s += ust_arena_cost(pl->m[l] * sizeof(uint32_t)) +
-             ust_arena_cost(pl->n[l] * sizeof(uint32_t));
+        s += 2 * (ust_arena_cost(pl->m[l] * sizeof(uint32_t)) +
+                  ust_arena_cost(pl->n[l] * sizeof(uint32_t)));
         s += ust_arena_cost(pl->m[l - 1] * sizeof(int32_t));
         s += ust_arena_cost(pl->n[l - 1] * sizeof(int32_t));
-        s += ust_arena_cost(N * 3 * sizeof(float));
     }
     return s;
 }
@@ -1078,7 +1045,7 @@ static size_t poisson_bytes(const plan *pl, int b)
 size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
 {
     plan pl;
-    size_t lev = 0, keep = 0, fas = 0, ph, N0, head, body, st;
+    size_t lev = 0, rows, keep[LEVELS_MAX], fas = 0, ph, N0, head, body, st, x;
     int l, K;
     if (m < 2 || n < 2) {
         return 0;
@@ -1092,25 +1059,34 @@ size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
     for (l = 0; l < pl.nl; l++) {
         lev += level_bytes(&pl, l);
     }
-    /* kept through stages 2 to 5: coarse positions, the row buffers of stage 3 */
+    rows = ust_arena_cost(2 * (size_t)n * sizeof(ust_vec2)) +
+           ust_arena_cost(3 * (size_t)n * sizeof(ust_vec2)) +
+           2 * ust_arena_cost((size_t)m * sizeof(ust_real));
+    /* keep[l]: the positions of levels 1 .. l */
+    keep[0] = 0;
     for (l = 1; l < pl.nl; l++) {
-        keep += ust_arena_cost((size_t)pl.m[l] * pl.n[l] * sizeof(ust_vec2));
+        keep[l] = keep[l - 1] + ust_arena_cost((size_t)pl.m[l] * pl.n[l] * sizeof(ust_vec2));
     }
-    keep += ust_arena_cost(2 * (size_t)n * sizeof(ust_vec2)) +
-            ust_arena_cost(3 * (size_t)n * sizeof(ust_vec2)) +
-            2 * ust_arena_cost((size_t)m * sizeof(ust_real));
-    /* stage 2: the FAS right-hand sides, and an interpolation's weights on top */
+    /* stage 2: the coarser levels' positions and FAS right-hand sides, an interpolation's
+     * weights on top */
     for (l = K + 1; l < pl.nl; l++) {
-        fas += ust_arena_cost((size_t)pl.m[l] * pl.n[l] * 2 * sizeof(float));
+        size_t NL = (size_t)pl.m[l] * pl.n[l];
+        fas += ust_arena_cost(NL * sizeof(ust_vec2)) + ust_arena_cost(NL * 2 * sizeof(float));
     }
-    fas += ust_arena_cost(N0 * sizeof(float));
-    /* stage 3 on the base and on the level above it */
-    ph = poisson_bytes(&pl, K);
-    if (K > 0 && poisson_bytes(&pl, K - 1) > ph) {
-        ph = poisson_bytes(&pl, K - 1);
+    body = keep[K] + fas + ust_arena_cost((size_t)pl.m[K] * pl.n[K] * sizeof(float));
+    /* stage 3 on the base */
+    ph = keep[K] + poisson_bytes(&pl, K);
+    body = ph > body ? ph : body;
+    /* stage 5: each finer level's interpolation, and stage 3 on the first of them */
+    for (l = K - 1; l >= 0; l--) {
+        x = keep[l + 1] + ust_arena_cost((size_t)pl.m[l] * pl.n[l] * sizeof(float));
+        body = x > body ? x : body;
     }
-    body = fas > ph ? fas : ph;
-    body = lev + keep + body;
+    if (K > 0) {
+        x = keep[K - 1] + poisson_bytes(&pl, K - 1);
+        body = x > body ? x : body;
+    }
+    body = lev + rows + body;
     body = body > lev + st ? body : lev + st; /* the report's start search runs on the levels */
     return head + (st > body ? st : body);
 }
@@ -1220,11 +1196,12 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
         C->ref = UST_NEW(scratch, float, N * NREF);
         C->ri = UST_NEW(scratch, uint32_t, C->m);
         C->rj = UST_NEW(scratch, uint32_t, C->n);
+        C->rb = UST_NEW(scratch, uint32_t, C->m);
+        C->cb = UST_NEW(scratch, uint32_t, C->n);
         C->fr = UST_NEW(scratch, int32_t, F->m);
         C->fc = UST_NEW(scratch, int32_t, F->n);
-        C->cw = UST_NEW(scratch, float, N * 3);
-        if (C->ref == NULL || C->ri == NULL || C->rj == NULL ||
-            C->fr == NULL || C->fc == NULL || C->cw == NULL) {
+        if (C->ref == NULL || C->ri == NULL || C->rb == NULL || C->cb == NULL || C->rj == NULL ||
+            C->fr == NULL || C->fc == NULL) {
             return UST_ENOMEM;
         }
         if (F->m > COARSE_SIDE) {
@@ -1262,9 +1239,6 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
             for (J = 0; J < C->n; J++) {
                 size_t V = (size_t)I * C->n + J, fv = (size_t)C->ri[I] * F->n + C->rj[J];
                 float *R = &C->ref[V * NREF];
-                C->cw[V * 3] = -1;
-                C->cw[V * 3 + 1] = 0;
-                C->cw[V * 3 + 2] = 0;
                 /* edges between copies of one welded vertex have no length */
                 if (I + 1 < C->m && rep_of(c, C, V + C->n) != rep_of(c, C, V)) {
                     R[R_LI] = (float)(C->ri[I + 1] - C->ri[I] == 2 ? chord(F, fv + F->n, 4, 0)
@@ -1278,7 +1252,7 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                     ust_real dg, lo, up;
                     size_t ra, rb, rc, rd;
                     block(F, C->ri[I], C->rj[J], C->ri[I + 1] - C->ri[I], C->rj[J + 1] - C->rj[J],
-                          &dg, &lo, &up, &C->cw[V * 3]);
+                          &dg, &lo, &up);
                     ra = rep_of(c, C, V);
                     rb = rep_of(c, C, V + C->n);
                     rc = rep_of(c, C, V + C->n + 1);
@@ -1668,12 +1642,33 @@ static size_t areas(const lvl *L, ust_real *a3, ust_real *a2, ust_real *err)
     return ok;
 }
 
-/* The blank position of vertex v of level L (coarser levels than the base hold the base
- * positions injected). */
+/* The blank position of vertex v of level L while stage 3 runs on the base level: a
+ * coarser level's vertex stands for the base vertex it was chosen from. */
 static ust_vec2 pos_of(const rctx *c, const lvl *L, size_t v)
 {
-    (void)c;
-    return L->p[v];
+    const lvl *B = &c->L[c->base];
+    if (L == B) {
+        return L->p[v];
+    }
+    return B->p[rep_of(c, B, (size_t)L->rb[v / L->n] * B->n + L->cb[v % L->n])];
+}
+
+/* Makes level b the base of stage 3: the maps of the coarser levels' rows and columns to
+ * its own. */
+static void set_base(rctx *c, int b)
+{
+    int l;
+    uint32_t k;
+    c->base = b;
+    for (l = b + 1; l < c->nl; l++) {
+        lvl *L = &c->L[l];
+        for (k = 0; k < L->m; k++) {
+            L->rb[k] = l == b + 1 ? L->ri[k] : c->L[l - 1].rb[L->ri[k]];
+        }
+        for (k = 0; k < L->n; k++) {
+            L->cb[k] = l == b + 1 ? L->rj[k] : c->L[l - 1].cb[L->rj[k]];
+        }
+    }
 }
 
 static ust_real phi_get(const lvl *L, size_t v)
@@ -2194,7 +2189,7 @@ static ust_status area_steps(rctx *c, int base, int steps, int cycles, ust_arena
 {
     ust_arena_mark mk = ust_arena_save(scratch);
     int l, k;
-    c->base = base;
+    set_base(c, base);
     c->pcycles = cycles;
     for (l = base; l < c->nl; l++) {
         size_t NL = (size_t)c->L[l].m * c->L[l].n;
@@ -2207,9 +2202,6 @@ static ust_status area_steps(rctx *c, int base, int steps, int cycles, ust_arena
         }
     }
     for (k = 0; k < steps; k++) {
-        for (l = base + 1; l < c->nl; l++) {
-            inject(c, &c->L[l - 1], &c->L[l]);
-        }
         redistribute(c);
     }
     for (l = base; l < c->nl; l++) {
@@ -2229,7 +2221,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
                                size_t starts_cap, size_t *start_count, ust_arena *scratch,
                                ust_diag *diag)
 {
-    ust_arena_mark m0 = ust_arena_save(scratch), m1, m2;
+    ust_arena_mark m0 = ust_arena_save(scratch), m1, m2, pm[LEVELS_MAX];
     rctx *c;
     unsigned char *plateau;
     size_t N = (size_t)g->m * g->n, nstart = 0, nplat = 0, v, s0;
@@ -2282,14 +2274,6 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         make_plan(g->m, g->n, &pl);
         K = base_of(&pl);
     }
-    for (l = 1; l < c->nl; l++) {
-        size_t NC = (size_t)c->L[l].m * c->L[l].n;
-        c->L[l].p = UST_NEW(scratch, ust_vec2, NC);
-        if (c->L[l].p == NULL) {
-            st = ust_arena_oom(scratch, diag, "develop: multigrid");
-            goto fail;
-        }
-    }
     c->rowbuf = UST_NEW(scratch, ust_vec2, 2 * (size_t)g->n);
     c->rowd = UST_NEW(scratch, ust_vec2, 3 * (size_t)g->n);
     c->trow = UST_NEW(scratch, ust_real, g->m);
@@ -2298,13 +2282,24 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         st = ust_arena_oom(scratch, diag, "develop: area redistribution");
         goto fail;
     }
-    m2 = ust_arena_save(scratch);
-    for (l = K + 1; l < c->nl; l++) {
-        c->L[l].tau_buf = UST_NEW(scratch, float, 2 * (size_t)c->L[l].m * c->L[l].n);
-        if (c->L[l].tau_buf == NULL) {
+    /* positions of the levels 1 .. K (the finer ones last: each is released once the
+     * level above it is interpolated), then those of the coarser levels and the FAS
+     * right-hand sides, for stage 2 only */
+    for (l = 1; l < c->nl; l++) {
+        size_t NC = (size_t)c->L[l].m * c->L[l].n;
+        if (l == K + 1) {
+            m2 = ust_arena_save(scratch);
+        }
+        pm[l] = ust_arena_save(scratch);
+        c->L[l].p = UST_NEW(scratch, ust_vec2, NC);
+        c->L[l].tau_buf = l > K ? UST_NEW(scratch, float, 2 * NC) : NULL;
+        if (c->L[l].p == NULL || (l > K && c->L[l].tau_buf == NULL)) {
             st = ust_arena_oom(scratch, diag, "develop: multigrid");
             goto fail;
         }
+    }
+    if (K + 1 >= c->nl) {
+        m2 = ust_arena_save(scratch);
     }
     {
         lvl *C = &c->L[c->nl - 1];
@@ -2372,6 +2367,9 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     for (l = 0; l < c->nl; l++) {
         c->L[l].tau = NULL;
         c->L[l].tau_buf = NULL;
+        if (l > K) {
+            c->L[l].p = NULL;
+        }
     }
     ust_arena_restore(scratch, m2);
     PROF(3, NULL);
@@ -2393,6 +2391,8 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         if (st != UST_OK) {
             goto fail;
         }
+        c->L[l + 1].p = NULL;
+        ust_arena_restore(scratch, pm[l + 1]);
         PROF(6, l == 0 ? pos : NULL);
         if (l == K - 1) {
             st = area_steps(c, l, 1, 1, scratch, diag);
