@@ -639,6 +639,7 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
 
 static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
                       ust_vec2 P[3][3]);
+static ust_real sarea(ust_vec2 a, ust_vec2 b, ust_vec2 c);
 
 /* Finer positions from the coarse ones by the local developments of the coarse cells:
  * every finer vertex inside a coarse cell is placed by the affine map of the coarse
@@ -748,16 +749,16 @@ static void inject(const rctx *c, const lvl *F, lvl *C)
 
 /* ---- Coarse reference data: local developments of finer blocks ------------------------- */
 
-/* Places r at distances a from p and b from q, to the left of p -> q. Lengths that do not
- * make a triangle (rounding, or a base |pq| near zero at a pole) give the nearest point of
- * the circle of radius a about p on the line pq, never a non-finite one. */
-static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
+/* Places *r at distances a from p and b from q, to the left of p -> q, and returns true;
+ * lengths that do not make a triangle (rounding) give the nearest point of the circle of
+ * radius a about p on the line pq, never a non-finite one. Returns false, *r untouched, if
+ * the base |pq| is below 1e-10 of the other sides (a welded edge at a pole): then it fixes
+ * no direction. One division and one square root. */
+static bool unfold_ok(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b, ust_vec2 *r)
 {
     ust_real ex = q.x - p.x, ey = q.y - p.y, E = ex * ex + ey * ey, iE, s, t;
-    ust_vec2 r = p;
     if (!(E > UNFOLD_DEGEN * (a * a + b * b))) {
-        r.x += a;
-        return r;
+        return false;
     }
     iE = UST_R(1.0) / E;
     s = UST_R(0.5) * (a * a - b * b + E) * iE; /* along pq, in units of |pq| */
@@ -769,8 +770,19 @@ static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
         s = s < 0 ? -t : t;
         t = 0;
     }
-    r.x = p.x + s * ex - t * ey;
-    r.y = p.y + s * ey + t * ex;
+    r->x = p.x + s * ex - t * ey;
+    r->y = p.y + s * ey + t * ex;
+    return true;
+}
+
+/* unfold_ok(), with a degenerate base taken along +x from p. */
+static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
+{
+    ust_vec2 r = p;
+    if (!unfold_ok(p, q, a, b, &r)) {
+        r = p;
+        r.x += a;
+    }
     return r;
 }
 
@@ -826,8 +838,8 @@ static ust_real edge_len(const lvl *F, size_t u, size_t v)
 /* Develops the bi x bj block of finer cells at (i0, j0) (bi, bj in {1, 2}) into the plane
  * and returns the coarse cell's diagonal, the reference areas of its two triangles (finer
  * areas split by the diagonal in the development) and the centre vertex's weights. */
-static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
-                      ust_vec2 P[3][3])
+static void block_dev_any(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                          ust_vec2 P[3][3])
 {
     bool placed[3][3];
     uint32_t a, b, pass;
@@ -881,6 +893,40 @@ static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint3
     }
 }
 
+/* The development of the bi x bj block of finer cells at (i0, j0) (bi, bj in {1, 2}): its
+ * (bi + 1) x (bj + 1) points, (0, 0) at the origin and (1, 0) on +x, every other one
+ * unfolded from two placed ones in a fixed order (that of block_dev_any, which handles
+ * welded edges). */
+static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                      ust_vec2 P[3][3])
+{
+    const float *R = F->ref;
+    size_t n = F->n, v = (size_t)i0 * n + j0;
+    bool ok;
+#define BL(di, dj, k) RF(R[(v + (size_t)(di) * n + (dj)) * NREF + (k)])
+    P[0][0].x = P[0][0].y = 0;
+    P[1][0].x = BL(0, 0, R_LI);
+    P[1][0].y = 0;
+    ok = P[1][0].x > 0;
+    ok = ok && unfold_ok(P[0][0], P[1][0], BL(0, 0, R_LD), BL(1, 0, R_LJ), &P[1][1]);
+    ok = ok && unfold_ok(P[0][0], P[1][1], BL(0, 0, R_LJ), BL(0, 1, R_LI), &P[0][1]);
+    if (bj == 2) {
+        ok = ok && unfold_ok(P[0][1], P[1][1], BL(0, 1, R_LD), BL(1, 1, R_LJ), &P[1][2]);
+        ok = ok && unfold_ok(P[0][1], P[1][2], BL(0, 1, R_LJ), BL(0, 2, R_LI), &P[0][2]);
+    }
+    if (bi == 2) {
+        ok = ok && unfold_ok(P[1][1], P[1][0], BL(1, 1, R_LI), BL(1, 0, R_LD), &P[2][1]);
+        if (bj == 2) {
+            ok = ok && unfold_ok(P[1][1], P[2][1], BL(1, 1, R_LD), BL(2, 1, R_LJ), &P[2][2]);
+        }
+        ok = ok && unfold_ok(P[2][1], P[1][0], BL(2, 0, R_LJ), BL(1, 0, R_LI), &P[2][0]);
+    }
+#undef BL
+    if (!ok) {
+        block_dev_any(F, i0, j0, bi, bj, P);
+    }
+}
+
 static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
                   ust_real *diag, ust_real *alo, ust_real *aup)
 {
@@ -905,52 +951,6 @@ static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t 
     }
     *alo = lo;
     *aup = up;
-}
-
-/* The chord from ring neighbour ka to ring neighbour kb of finer vertex v in the
- * development of its fan on each side (0 if neither side exists), averaged over sides. */
-static ust_real chord(const lvl *F, size_t v, int ka, int kb)
-{
-    static const int next[8] = {1, 2, 4, -1, 5, 6, 0, -1};
-    uint32_t m = F->m, n = F->n, i = (uint32_t)(v / n), j = (uint32_t)(v % n);
-    ust_real sum = 0;
-    int sides = 0, side;
-    for (side = 0; side < 2; side++) {
-        int k = side == 0 ? ka : kb, kend = side == 0 ? kb : ka;
-        ust_vec2 pv = {0, 0}, pk, first;
-        bool ok = true;
-        int di, dj;
-        size_t uk;
-        ust_grid_ring_offset(k, &di, &dj);
-        if ((int)i + di < 0 || (int)j + dj < 0 || (int)i + di >= (int)m || (int)j + dj >= (int)n) {
-            continue;
-        }
-        uk = (size_t)((int)i + di) * n + (size_t)((int)j + dj);
-        pk.x = edge_len(F, v, uk);
-        pk.y = 0;
-        first = pk;
-        while (k != kend) {
-            int k2 = next[k], di2, dj2;
-            size_t u2;
-            ust_grid_ring_offset(k2, &di2, &dj2);
-            if ((int)i + di2 < 0 || (int)j + dj2 < 0 || (int)i + di2 >= (int)m ||
-                (int)j + dj2 >= (int)n) {
-                ok = false;
-                break;
-            }
-            u2 = (size_t)((int)i + di2) * n + (size_t)((int)j + dj2);
-            /* triangle (v, uk, u2) is counter-clockwise: u2 left of v -> uk */
-            pk = unfold(pv, pk, edge_len(F, v, u2), edge_len(F, uk, u2));
-            uk = u2;
-            k = k2;
-        }
-        if (ok) {
-            ust_real dx = pk.x - first.x, dy = pk.y - first.y;
-            sum += usti_sqrt(dx * dx + dy * dy);
-            sides++;
-        }
-    }
-    return sides > 0 ? sum / (ust_real)sides : 0;
 }
 
 /* The coarse index set of a side of nf vertices: every other one, the single odd cell (if
@@ -1093,6 +1093,88 @@ size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
 
 /* ---- Setup ------------------------------------------------------------------------------ */
 
+/* The reference data of coarse level C from its finer level F: each coarse cell's finer
+ * block is developed (block_dev); a coarse edge's length is the mean of its developed
+ * lengths in the cells beside it (a welded edge has none), the diagonal that of its
+ * cell, and a triangle's area that of a triangle with those side lengths, so that the
+ * coarse grid is a consistent metric: developable if the part is. A triangle whose
+ * lengths make none (rounding at a pole) keeps its share of the finer areas (block). */
+static ust_real heron(ust_real a, ust_real b, ust_real c);
+
+static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
+{
+    uint32_t I, J, mc = C->m, nc = C->n;
+    size_t N = (size_t)mc * nc;
+    float *Rf = C->ref;
+    memset(Rf, 0, N * NREF * sizeof(float));
+    for (I = 0; I + 1 < mc; I++) {
+        for (J = 0; J + 1 < nc; J++) {
+            uint32_t i0 = C->ri[I], j0 = C->rj[J], bi = C->ri[I + 1] - i0, bj = C->rj[J + 1] - j0;
+            size_t V = (size_t)I * nc + J;
+            ust_vec2 P[3][3], d0, d1, d2, d3;
+            block_dev(F, i0, j0, bi, bj, P);
+            d0 = P[0][0];
+            d1 = P[bi][0];
+            d2 = P[bi][bj];
+            d3 = P[0][bj];
+            Rf[V * NREF + R_LD] = (float)usti_sqrt((d2.x - d0.x) * (d2.x - d0.x) +
+                                                   (d2.y - d0.y) * (d2.y - d0.y));
+            Rf[V * NREF + R_LI] += (float)usti_sqrt((d1.x - d0.x) * (d1.x - d0.x) +
+                                                    (d1.y - d0.y) * (d1.y - d0.y));
+            Rf[(V + 1) * NREF + R_LI] += (float)usti_sqrt((d2.x - d3.x) * (d2.x - d3.x) +
+                                                          (d2.y - d3.y) * (d2.y - d3.y));
+            Rf[V * NREF + R_LJ] += (float)usti_sqrt((d3.x - d0.x) * (d3.x - d0.x) +
+                                                    (d3.y - d0.y) * (d3.y - d0.y));
+            Rf[(V + nc) * NREF + R_LJ] += (float)usti_sqrt((d2.x - d1.x) * (d2.x - d1.x) +
+                                                           (d2.y - d1.y) * (d2.y - d1.y));
+        }
+    }
+    for (I = 0; I < mc; I++) {
+        for (J = 0; J < nc; J++) {
+            size_t V = (size_t)I * nc + J, r = rep_of(c, C, V);
+            float *R = &Rf[V * NREF];
+            /* interior edges were developed in two cells; welded ones have no length */
+            if (I + 1 < mc) {
+                R[R_LI] = rep_of(c, C, V + nc) == r ? 0.0f
+                          : (J > 0 && J + 1 < nc) ? (float)(RF(R[R_LI]) * UST_R(0.5)) : R[R_LI];
+            }
+            if (J + 1 < nc) {
+                R[R_LJ] = rep_of(c, C, V + 1) == r ? 0.0f
+                          : (I > 0 && I + 1 < mc) ? (float)(RF(R[R_LJ]) * UST_R(0.5)) : R[R_LJ];
+            }
+        }
+    }
+    for (I = 0; I + 1 < mc; I++) {
+        for (J = 0; J + 1 < nc; J++) {
+            size_t V = (size_t)I * nc + J;
+            size_t ra = rep_of(c, C, V), rb = rep_of(c, C, V + nc);
+            size_t rc = rep_of(c, C, V + nc + 1), rd = rep_of(c, C, V + 1);
+            bool lo_ok = !(ra == rb || rb == rc || ra == rc);
+            bool up_ok = !(ra == rc || rc == rd || ra == rd);
+            ust_real d = REF(C, V, R_LD), lo = 0, up = 0, blo, bup, dg;
+            if (lo_ok) {
+                lo = heron(REF(C, V, R_LI), REF(C, V + nc, R_LJ), d);
+            }
+            if (up_ok) {
+                up = heron(REF(C, V, R_LJ), REF(C, V + 1, R_LI), d);
+            }
+            if ((lo_ok && !(lo > 0)) || (up_ok && !(up > 0))) {
+                block(F, C->ri[I], C->rj[J], C->ri[I + 1] - C->ri[I], C->rj[J + 1] - C->rj[J],
+                      &dg, &blo, &bup);
+                if (!lo_ok) {
+                    bup += blo;
+                } else if (!up_ok) {
+                    blo += bup;
+                }
+                lo = lo_ok && !(lo > 0) ? blo : lo;
+                up = up_ok && !(up > 0) ? bup : up;
+            }
+            Rf[V * NREF + R_ALO] = (float)lo;
+            Rf[V * NREF + R_AUP] = (float)up;
+        }
+    }
+}
+
 /* Area of the triangle with side lengths a, b, c (0 if there is none). */
 static ust_real heron(ust_real a, ust_real b, ust_real c)
 {
@@ -1234,64 +1316,7 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
             }
         }
         C->fc[C->rj[C->n - 1]] = (int32_t)(C->n - 1);
-        memset(C->ref, 0, N * NREF * sizeof(float));
-        for (I = 0; I < C->m; I++) {
-            for (J = 0; J < C->n; J++) {
-                size_t V = (size_t)I * C->n + J, fv = (size_t)C->ri[I] * F->n + C->rj[J];
-                float *R = &C->ref[V * NREF];
-                /* edges between copies of one welded vertex have no length */
-                if (I + 1 < C->m && rep_of(c, C, V + C->n) != rep_of(c, C, V)) {
-                    R[R_LI] = (float)(C->ri[I + 1] - C->ri[I] == 2 ? chord(F, fv + F->n, 4, 0)
-                                                                   : REF(F, fv, R_LI));
-                }
-                if (J + 1 < C->n && rep_of(c, C, V + 1) != rep_of(c, C, V)) {
-                    R[R_LJ] = (float)(C->rj[J + 1] - C->rj[J] == 2 ? chord(F, fv + 1, 6, 2)
-                                                                   : REF(F, fv, R_LJ));
-                }
-                if (I + 1 < C->m && J + 1 < C->n) {
-                    ust_real dg, lo, up;
-                    size_t ra, rb, rc, rd;
-                    block(F, C->ri[I], C->rj[J], C->ri[I + 1] - C->ri[I], C->rj[J + 1] - C->rj[J],
-                          &dg, &lo, &up);
-                    ra = rep_of(c, C, V);
-                    rb = rep_of(c, C, V + C->n);
-                    rc = rep_of(c, C, V + C->n + 1);
-                    rd = rep_of(c, C, V + 1);
-                    if (ra == rb || rb == rc || ra == rc) {
-                        up += lo;
-                        lo = 0;
-                    }
-                    if (ra == rc || rc == rd || ra == rd) {
-                        lo += up;
-                        up = 0;
-                    }
-                    R[R_LD] = (float)dg;
-                    R[R_ALO] = (float)lo;
-                    R[R_AUP] = (float)up;
-                }
-            }
-        }
-        {
-            for (I = 0; I + 1 < C->m; I++) {
-                for (J = 0; J + 1 < C->n; J++) {
-                    size_t V = (size_t)I * C->n + J;
-                    float *R = &C->ref[V * NREF];
-                    ust_real d = RF(R[R_LD]);
-                    if (R[R_ALO] > 0) {
-                        ust_real h = heron(RF(R[R_LI]), REF(C, V + C->n, R_LJ), d);
-                        if (h > 0) {
-                            R[R_ALO] = (float)h;
-                        }
-                    }
-                    if (R[R_AUP] > 0) {
-                        ust_real h = heron(RF(R[R_LJ]), REF(C, V + 1, R_LI), d);
-                        if (h > 0) {
-                            R[R_AUP] = (float)h;
-                        }
-                    }
-                }
-            }
-        }
+        coarse_refs(c, F, C);
     }
     return UST_OK;
 }
