@@ -525,14 +525,52 @@ static ust_real fan_area_error(const rctx *c, const lvl *L, size_t r, size_t ncp
 
 /* A Gauss-Seidel sweep over every representative, forward or backward; with skip > 0 a
  * vertex whose fan's area errors are all below skip is not relaxed. */
+/* True if a triangle of interior vertex v's fan (1 <= i <= m-2, 1 <= j <= n-2, no welded
+ * copy) is off its part area by `skip` of it or more: fan_area_error() >= skip, without
+ * its divisions. */
+static bool fan_off_interior(const lvl *L, size_t v, ust_real skip)
+{
+    size_t n = L->n, w = v - n - 1;
+    const float *R = L->ref;
+    const ust_vec2 *p = L->p;
+    ust_vec2 P = p[v];
+    ust_real A;
+#define OFF(Q, Rr, IDX)                                                                     \
+    A = RF(R[IDX]);                                                                         \
+    if (A > 0 && !(usti_fabs(sarea(P, p[Q], p[Rr]) - A) < skip * A)) {                     \
+        return true;                                                                        \
+    }
+    OFF(v + n, v + n + 1, v * NREF + R_ALO)
+    OFF(v + n + 1, v + 1, v * NREF + R_AUP)
+    OFF(v + 1, v - n, (v - n) * NREF + R_ALO)
+    OFF(w, v - 1, w * NREF + R_ALO)
+    OFF(v - n, w, w * NREF + R_AUP)
+    OFF(v - 1, v + n, (v - 1) * NREF + R_AUP)
+#undef OFF
+    return false;
+}
+
 static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip)
 {
-    size_t N = (size_t)L->m * L->n, k;
-    for (k = 0; k < N; k++) {
-        size_t v = backward ? N - 1 - k : k;
-        if (c->w == 0 || rep_of(c, L, v) == v) {
-            if (skip > 0 && fan_area_error(c, L, v, copies(c, L, v, c->cp)) < skip) {
+    uint32_t m = L->m, n = L->n, i, j, k, q;
+    for (k = 0; k < m; k++) {
+        i = backward ? m - 1 - k : k;
+        for (q = 0; q < n; q++) {
+            size_t v;
+            j = backward ? n - 1 - q : q;
+            v = (size_t)i * n + j;
+            if (c->w != 0 && rep_of(c, L, v) != v) {
                 continue;
+            }
+            if (skip > 0) {
+                bool inner = i > 0 && j > 0 && i + 1 < m && j + 1 < n;
+                if (inner && (c->w == 0 || copies(c, L, v, c->cp) == 1)) {
+                    if (!fan_off_interior(L, v, skip)) {
+                        continue;
+                    }
+                } else if (fan_area_error(c, L, v, copies(c, L, v, c->cp)) < skip) {
+                    continue;
+                }
             }
             relax_vertex(c, L, v);
         }
@@ -673,6 +711,11 @@ static void prolong_dev(const rctx *c, const lvl *C, lvl *F, float *wsum)
             D[3] = P[0][bj];
             A0 = sarea(D[0], D[1], D[2]);
             A1 = sarea(D[0], D[2], D[3]);
+            if (!(A0 > 0) && !(A1 > 0)) {
+                continue;
+            }
+            A0 = A0 > 0 ? UST_R(1.0) / A0 : 0;
+            A1 = A1 > 0 ? UST_R(1.0) / A1 : 0;
             for (a = 0; a <= bi; a++) {
                 for (b = 0; b <= bj; b++) {
                     size_t fv;
@@ -681,22 +724,22 @@ static void prolong_dev(const rctx *c, const lvl *C, lvl *F, float *wsum)
                     if ((a == 0 || a == bi) && (b == 0 || b == bj)) {
                         continue;
                     }
-                    fv = rep_of(c, F, (size_t)(i0 + a) * F->n + j0 + b);
+                    fv = (size_t)(i0 + a) * F->n + j0 + b;
+                    if (c->w != 0) {
+                        fv = rep_of(c, F, fv);
+                    }
                     q = P[a][b];
                     /* barycentric in both triangles; the one the point is most inside */
                     w0 = w1 = w2 = u0 = u1 = u2 = -1;
                     if (A0 > 0) {
-                        w0 = sarea(q, D[1], D[2]) / A0;
-                        w1 = sarea(D[0], q, D[2]) / A0;
+                        w0 = sarea(q, D[1], D[2]) * A0;
+                        w1 = sarea(D[0], q, D[2]) * A0;
                         w2 = 1 - w0 - w1;
                     }
                     if (A1 > 0) {
-                        u0 = sarea(q, D[2], D[3]) / A1;
-                        u1 = sarea(D[0], q, D[3]) / A1;
+                        u0 = sarea(q, D[2], D[3]) * A1;
+                        u1 = sarea(D[0], q, D[3]) * A1;
                         u2 = 1 - u0 - u1;
-                    }
-                    if (!(A0 > 0) && !(A1 > 0)) {
-                        continue;
                     }
                     if (usti_min(w0, usti_min(w1, w2)) >= usti_min(u0, usti_min(u1, u2))) {
                         F->p[fv].x += w0 * X[0].x + w1 * X[1].x + w2 * X[2].x;
@@ -710,26 +753,29 @@ static void prolong_dev(const rctx *c, const lvl *C, lvl *F, float *wsum)
             }
         }
     }
-    for (v = 0; v < N; v++) {
-        uint32_t i = (uint32_t)(v / F->n), j = (uint32_t)(v % F->n);
-        if (c->w != 0 && rep_of(c, F, v) != v) {
-            continue;
-        }
-        if (C->fr[i] >= 0 && C->fc[j] >= 0) {
-            F->p[v] = C->p[rep_of(c, C, (size_t)C->fr[i] * C->n + (uint32_t)C->fc[j])];
-        } else if (wsum[v] > 0) {
-            F->p[v].x /= RF(wsum[v]);
-            F->p[v].y /= RF(wsum[v]);
-        } else {
-            size_t par[3];
-            ust_real wt[3];
-            int np = parents(c, F, C, v, par, wt), k;
-            ust_vec2 p = {0, 0};
-            for (k = 0; k < np; k++) {
-                p.x += wt[k] * C->p[par[k]].x;
-                p.y += wt[k] * C->p[par[k]].y;
+    for (I = 0, v = 0; I < F->m; I++) {
+        for (J = 0; J < F->n; J++, v++) {
+            if (c->w != 0 && rep_of(c, F, v) != v) {
+                continue;
             }
-            F->p[v] = p;
+            if (C->fr[I] >= 0 && C->fc[J] >= 0) {
+                F->p[v] = C->p[rep_of(c, C, (size_t)C->fr[I] * C->n + (uint32_t)C->fc[J])];
+            } else if (wsum[v] == 1) {
+                continue;
+            } else if (wsum[v] > 0) {
+                F->p[v].x /= RF(wsum[v]);
+                F->p[v].y /= RF(wsum[v]);
+            } else {
+                size_t par[3];
+                ust_real wt[3];
+                int np = parents(c, F, C, v, par, wt), k;
+                ust_vec2 p = {0, 0};
+                for (k = 0; k < np; k++) {
+                    p.x += wt[k] * C->p[par[k]].x;
+                    p.y += wt[k] * C->p[par[k]].y;
+                }
+                F->p[v] = p;
+            }
         }
     }
     sync_copies(c, F);
