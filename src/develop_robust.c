@@ -62,7 +62,7 @@
 /* ---- Tuning ------------------------------------------------------------------------- *
  * Fixed so that the method is deterministic and its cost bounded; values measured on the
  * analytic test parts (tests/t_develop.c), see README "Blank development". */
-#define NREF 5            /* per vertex: Li, Lj, Ld, Alo, Aup */
+#define NREF 5            /* per vertex: Li^2, Lj^2, Ld^2, Alo, Aup */
 #define LEVELS_MAX 24     /* 2^22 > UST_GRID_MAX: enough levels for any grid */
 #define COARSE_SIDE 7     /* the coarsest level is at most 7 x 7: resolves a revolved part's
                            * sectors well enough, and its solve is cheap */
@@ -167,7 +167,7 @@ typedef struct rctx {
 
 typedef struct fantri {
     size_t q, r;     /* the other two corners, counter-clockwise after the vertex */
-    ust_real a, b, c, A; /* |qr|, |pr|, |pq| and part area */
+    ust_real a2, b2, c2, A; /* |qr|^2, |pr|^2, |pq|^2 and part area */
 } fantri;
 
 #define RF(x) ((ust_real)(x))
@@ -248,25 +248,25 @@ static int fan(const lvl *L, size_t v, fantri *t)
     if (i + 1 < m && j + 1 < n) {
         t[k].q = v + n;
         t[k].r = v + n + 1;
-        t[k].a = REF(L, v + n, R_LJ);
-        t[k].b = REF(L, v, R_LD);
-        t[k].c = REF(L, v, R_LI);
+        t[k].a2 = REF(L, v + n, R_LJ);
+        t[k].b2 = REF(L, v, R_LD);
+        t[k].c2 = REF(L, v, R_LI);
         t[k].A = REF(L, v, R_ALO);
         k += t[k].A > 0;
         t[k].q = v + n + 1;
         t[k].r = v + 1;
-        t[k].a = REF(L, v + 1, R_LI);
-        t[k].b = REF(L, v, R_LJ);
-        t[k].c = REF(L, v, R_LD);
+        t[k].a2 = REF(L, v + 1, R_LI);
+        t[k].b2 = REF(L, v, R_LJ);
+        t[k].c2 = REF(L, v, R_LD);
         t[k].A = REF(L, v, R_AUP);
         k += t[k].A > 0;
     }
     if (i > 0 && j + 1 < n) {
         t[k].q = v + 1;
         t[k].r = v - n;
-        t[k].a = REF(L, v - n, R_LD);
-        t[k].b = REF(L, v - n, R_LI);
-        t[k].c = REF(L, v, R_LJ);
+        t[k].a2 = REF(L, v - n, R_LD);
+        t[k].b2 = REF(L, v - n, R_LI);
+        t[k].c2 = REF(L, v, R_LJ);
         t[k].A = REF(L, v - n, R_ALO);
         k += t[k].A > 0;
     }
@@ -274,25 +274,25 @@ static int fan(const lvl *L, size_t v, fantri *t)
         size_t w = v - n - 1;
         t[k].q = w;
         t[k].r = v - 1;
-        t[k].a = REF(L, w, R_LI);
-        t[k].b = REF(L, v - 1, R_LJ);
-        t[k].c = REF(L, w, R_LD);
+        t[k].a2 = REF(L, w, R_LI);
+        t[k].b2 = REF(L, v - 1, R_LJ);
+        t[k].c2 = REF(L, w, R_LD);
         t[k].A = REF(L, w, R_ALO);
         k += t[k].A > 0;
         t[k].q = v - n;
         t[k].r = w;
-        t[k].a = REF(L, w, R_LJ);
-        t[k].b = REF(L, w, R_LD);
-        t[k].c = REF(L, v - n, R_LI);
+        t[k].a2 = REF(L, w, R_LJ);
+        t[k].b2 = REF(L, w, R_LD);
+        t[k].c2 = REF(L, v - n, R_LI);
         t[k].A = REF(L, w, R_AUP);
         k += t[k].A > 0;
     }
     if (i + 1 < m && j > 0) {
         t[k].q = v - 1;
         t[k].r = v + n;
-        t[k].a = REF(L, v - 1, R_LD);
-        t[k].b = REF(L, v, R_LI);
-        t[k].c = REF(L, v - 1, R_LJ);
+        t[k].a2 = REF(L, v - 1, R_LD);
+        t[k].b2 = REF(L, v, R_LI);
+        t[k].c2 = REF(L, v - 1, R_LJ);
         t[k].A = REF(L, v - 1, R_AUP);
         k += t[k].A > 0;
     }
@@ -313,8 +313,8 @@ static ust_real sarea(ust_vec2 a, ust_vec2 b, ust_vec2 c)
 static int tri_vertex(ust_real px, ust_real py, ust_vec2 q, ust_vec2 r, const fantri *t,
                       ust_real wa, ust_real *e, ust_real g[2], ust_real h[3])
 {
-    ust_real A = t->A, iA = UST_R(1.0) / A, a2 = t->a * t->a, b2 = t->b * t->b;
-    ust_real c2 = t->c * t->c, i4A = UST_R(0.25) * iA;
+    ust_real A = t->A, iA = UST_R(1.0) / A, a2 = t->a2, b2 = t->b2;
+    ust_real c2 = t->c2, i4A = UST_R(0.25) * iA;
     ust_real qx = q.x - px, qy = q.y - py, rx = r.x - px, ry = r.y - py;
     ust_real l = UST_R(0.5) * (qx * ry - qy * rx);
     ust_real glx = UST_R(0.5) * (q.y - r.y), gly = UST_R(0.5) * (r.x - q.x);
@@ -374,9 +374,9 @@ static int fan_interior(const lvl *L, size_t v, fantri *t)
 #define FT(Q, Rr, a_, b_, c_, A_)                                                          \
     t[k].q = (Q);                                                                          \
     t[k].r = (Rr);                                                                         \
-    t[k].a = RF(R[a_]);                                                                    \
-    t[k].b = RF(R[b_]);                                                                    \
-    t[k].c = RF(R[c_]);                                                                    \
+    t[k].a2 = RF(R[a_]);                                                                   \
+    t[k].b2 = RF(R[b_]);                                                                   \
+    t[k].c2 = RF(R[c_]);                                                                   \
     t[k].A = RF(R[A_]);                                                                    \
     k += t[k].A > 0
     FT(v + n, v + n + 1, (v + n) * NREF + R_LJ, v * NREF + R_LD, v * NREF + R_LI, v * NREF + R_ALO);
@@ -594,15 +594,15 @@ static size_t total_energy(const rctx *c, const lvl *L, ust_real *E)
             fantri t[2];
             t[0].q = v + n;
             t[0].r = v + n + 1;
-            t[0].a = REF(L, v + n, R_LJ);
-            t[0].b = REF(L, v, R_LD);
-            t[0].c = REF(L, v, R_LI);
+            t[0].a2 = REF(L, v + n, R_LJ);
+            t[0].b2 = REF(L, v, R_LD);
+            t[0].c2 = REF(L, v, R_LI);
             t[0].A = REF(L, v, R_ALO);
             t[1].q = v + n + 1;
             t[1].r = v + 1;
-            t[1].a = REF(L, v + 1, R_LI);
-            t[1].b = REF(L, v, R_LJ);
-            t[1].c = REF(L, v, R_LD);
+            t[1].a2 = REF(L, v + 1, R_LI);
+            t[1].b2 = REF(L, v, R_LJ);
+            t[1].c2 = REF(L, v, R_LD);
             t[1].A = REF(L, v, R_AUP);
             if (t[0].A > 0) {
                 flips += (size_t)tri_vertex(L->p[v].x, L->p[v].y, L->p[t[0].q], L->p[t[0].r],
@@ -634,6 +634,15 @@ static bool better(size_t f1, ust_real e1, size_t f0, ust_real e0)
 
 /* ---- Interpolation between levels ------------------------------------------------------ */
 
+/* The fraction a / (a + b) of a path of two edges whose squared lengths are a2, b2. */
+static ust_real split(ust_real a2, ust_real b2)
+{
+    if (!(a2 > 0)) {
+        return 0;
+    }
+    return UST_R(1.0) / (1 + usti_sqrt(b2 / a2));
+}
+
 /* The coarse parents of finer-level vertex v (indices on level C) and their weights. */
 static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t par[3],
                    ust_real wt[3])
@@ -647,7 +656,7 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
         return 1;
     }
     if (I >= 0) {
-        ust_real a = REF(F, v - 1, R_LJ), b = REF(F, v, R_LJ), f = a + b > 0 ? a / (a + b) : 0;
+        ust_real f = split(REF(F, v - 1, R_LJ), REF(F, v, R_LJ));
         uint32_t Jl = (uint32_t)(-J - 1);
         par[0] = rep_of(c, C, (size_t)I * nc + Jl);
         par[1] = rep_of(c, C, (size_t)I * nc + Jl + 1);
@@ -656,7 +665,7 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
         return 2;
     }
     if (J >= 0) {
-        ust_real a = REF(F, v - n, R_LI), b = REF(F, v, R_LI), f = a + b > 0 ? a / (a + b) : 0;
+        ust_real f = split(REF(F, v - n, R_LI), REF(F, v, R_LI));
         uint32_t Il = (uint32_t)(-I - 1);
         par[0] = rep_of(c, C, (size_t)Il * nc + (uint32_t)J);
         par[1] = rep_of(c, C, (size_t)(Il + 1) * nc + (uint32_t)J);
@@ -795,24 +804,25 @@ static void inject(const rctx *c, const lvl *F, lvl *C)
 
 /* ---- Coarse reference data: local developments of finer blocks ------------------------- */
 
-/* Places *r at distances a from p and b from q, to the left of p -> q, and returns true;
+/* Places *r at distances a from p and b from q (given squared: a2, b2), to the left of
+ * p -> q, and returns true;
  * lengths that do not make a triangle (rounding) give the nearest point of the circle of
  * radius a about p on the line pq, never a non-finite one. Returns false, *r untouched, if
  * the base |pq| is below 1e-10 of the other sides (a welded edge at a pole): then it fixes
  * no direction. One division and one square root. */
-static bool unfold_ok(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b, ust_vec2 *r)
+static bool unfold_ok(ust_vec2 p, ust_vec2 q, ust_real a2, ust_real b2, ust_vec2 *r)
 {
     ust_real ex = q.x - p.x, ey = q.y - p.y, E = ex * ex + ey * ey, iE, s, t;
-    if (!(E > UNFOLD_DEGEN * (a * a + b * b))) {
+    if (!(E > UNFOLD_DEGEN * (a2 + b2))) {
         return false;
     }
     iE = UST_R(1.0) / E;
-    s = UST_R(0.5) * (a * a - b * b + E) * iE; /* along pq, in units of |pq| */
-    t = a * a * iE - s * s;                     /* across, squared */
+    s = UST_R(0.5) * (a2 - b2 + E) * iE; /* along pq, in units of |pq| */
+    t = a2 * iE - s * s;                  /* across, squared */
     if (t > 0) {
         t = usti_sqrt(t);
     } else {
-        t = usti_sqrt(a * a * iE);
+        t = usti_sqrt(a2 * iE);
         s = s < 0 ? -t : t;
         t = 0;
     }
@@ -822,12 +832,12 @@ static bool unfold_ok(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b, ust_vec2 *
 }
 
 /* unfold_ok(), with a degenerate base taken along +x from p. */
-static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
+static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a2, ust_real b2)
 {
     ust_vec2 r = p;
-    if (!unfold_ok(p, q, a, b, &r)) {
+    if (!unfold_ok(p, q, a2, b2, &r)) {
         r = p;
-        r.x += a;
+        r.x += usti_sqrt(a2);
     }
     return r;
 }
@@ -863,8 +873,8 @@ static ust_real clip_right(ust_vec2 p0, ust_vec2 p1, ust_vec2 p2, ust_vec2 d)
     return usti_fabs(area);
 }
 
-/* Reference length of the finer edge between adjacent vertices u and v. */
-static ust_real edge_len(const lvl *F, size_t u, size_t v)
+/* Squared reference length of the finer edge between adjacent vertices u and v. */
+static ust_real edge_len2(const lvl *F, size_t u, size_t v)
 {
     size_t n = F->n;
     if (u > v) {
@@ -895,10 +905,10 @@ static void block_dev_any(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, u
     placed[0][0] = true;
     /* the first edge of the block that is not a welded (zero-length) one */
     if (REF(F, v0, R_LI) > 0 || !(REF(F, v0, R_LJ) > 0)) {
-        P[1][0].x = REF(F, v0, R_LI);
+        P[1][0].x = usti_sqrt(REF(F, v0, R_LI));
         placed[1][0] = true;
     } else {
-        P[0][1].x = REF(F, v0, R_LJ);
+        P[0][1].x = usti_sqrt(REF(F, v0, R_LJ));
         placed[0][1] = true;
     }
     for (pass = 0; pass < 4; pass++) {
@@ -923,11 +933,11 @@ static void block_dev_any(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, u
                         vp = (size_t)(i0 + p[0]) * n + j0 + p[1];
                         vq = (size_t)(i0 + q[0]) * n + j0 + q[1];
                         vr = (size_t)(i0 + r[0]) * n + j0 + r[1];
-                        lp = edge_len(F, vp, vr);
-                        lq = edge_len(F, vq, vr);
+                        lp = edge_len2(F, vp, vr);
+                        lq = edge_len2(F, vq, vr);
                         /* a welded base (two corners at one point) fixes no direction */
                         if (!((pq.x - pp.x) * (pq.x - pp.x) + (pq.y - pp.y) * (pq.y - pp.y) >
-                              UNFOLD_DEGEN * (lp * lp + lq * lq))) {
+                              UNFOLD_DEGEN * (lp + lq))) {
                             continue;
                         }
                         P[r[0]][r[1]] = unfold(pp, pq, lp, lq);
@@ -951,7 +961,7 @@ static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint3
     bool ok;
 #define BL(di, dj, k) RF(R[(v + (size_t)(di) * n + (dj)) * NREF + (k)])
     P[0][0].x = P[0][0].y = 0;
-    P[1][0].x = BL(0, 0, R_LI);
+    P[1][0].x = usti_sqrt(BL(0, 0, R_LI));
     P[1][0].y = 0;
     ok = P[1][0].x > 0;
     ok = ok && unfold_ok(P[0][0], P[1][0], BL(0, 0, R_LD), BL(1, 0, R_LJ), &P[1][1]);
@@ -1145,7 +1155,7 @@ size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
  * cell, and a triangle's area that of a triangle with those side lengths, so that the
  * coarse grid is a consistent metric: developable if the part is. A triangle whose
  * lengths make none (rounding at a pole) keeps its share of the finer areas (block). */
-static ust_real heron(ust_real a, ust_real b, ust_real c);
+static ust_real heron(ust_real a2, ust_real b2, ust_real c2);
 
 static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
 {
@@ -1163,16 +1173,11 @@ static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
             d1 = P[bi][0];
             d2 = P[bi][bj];
             d3 = P[0][bj];
-            Rf[V * NREF + R_LD] = (float)usti_sqrt((d2.x - d0.x) * (d2.x - d0.x) +
-                                                   (d2.y - d0.y) * (d2.y - d0.y));
-            Rf[V * NREF + R_LI] += (float)usti_sqrt((d1.x - d0.x) * (d1.x - d0.x) +
-                                                    (d1.y - d0.y) * (d1.y - d0.y));
-            Rf[(V + 1) * NREF + R_LI] += (float)usti_sqrt((d2.x - d3.x) * (d2.x - d3.x) +
-                                                          (d2.y - d3.y) * (d2.y - d3.y));
-            Rf[V * NREF + R_LJ] += (float)usti_sqrt((d3.x - d0.x) * (d3.x - d0.x) +
-                                                    (d3.y - d0.y) * (d3.y - d0.y));
-            Rf[(V + nc) * NREF + R_LJ] += (float)usti_sqrt((d2.x - d1.x) * (d2.x - d1.x) +
-                                                           (d2.y - d1.y) * (d2.y - d1.y));
+            Rf[V * NREF + R_LD] = (float)((d2.x - d0.x) * (d2.x - d0.x) + (d2.y - d0.y) * (d2.y - d0.y));
+            Rf[V * NREF + R_LI] += (float)((d1.x - d0.x) * (d1.x - d0.x) + (d1.y - d0.y) * (d1.y - d0.y));
+            Rf[(V + 1) * NREF + R_LI] += (float)((d2.x - d3.x) * (d2.x - d3.x) + (d2.y - d3.y) * (d2.y - d3.y));
+            Rf[V * NREF + R_LJ] += (float)((d3.x - d0.x) * (d3.x - d0.x) + (d3.y - d0.y) * (d3.y - d0.y));
+            Rf[(V + nc) * NREF + R_LJ] += (float)((d2.x - d1.x) * (d2.x - d1.x) + (d2.y - d1.y) * (d2.y - d1.y));
         }
     }
     for (I = 0; I < mc; I++) {
@@ -1221,10 +1226,10 @@ static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
     }
 }
 
-/* Area of the triangle with side lengths a, b, c (0 if there is none). */
-static ust_real heron(ust_real a, ust_real b, ust_real c)
+/* Area of the triangle with squared side lengths a2, b2, c2 (0 if there is none). */
+static ust_real heron(ust_real a2, ust_real b2, ust_real c2)
 {
-    ust_real q = (a + b + c) * (-a + b + c) * (a - b + c) * (a + b - c);
+    ust_real s = a2 + b2 - c2, q = 4 * a2 * b2 - s * s;
     return q > 0 ? UST_R(0.25) * usti_sqrt(q) : 0;
 }
 
@@ -1256,10 +1261,12 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                 ust_vec3 P = g->pos[w];
                 R[0] = R[1] = R[2] = R[3] = R[4] = 0;
                 if (i + 1 < L->m) {
-                    R[R_LI] = (float)usti_v3_len(usti_v3_sub(g->pos[w + L->n], P));
+                    ust_vec3 e = usti_v3_sub(g->pos[w + L->n], P);
+                    R[R_LI] = (float)usti_v3_dot(e, e);
                 }
                 if (j + 1 < L->n) {
-                    R[R_LJ] = (float)usti_v3_len(usti_v3_sub(g->pos[w + 1], P));
+                    ust_vec3 e = usti_v3_sub(g->pos[w + 1], P);
+                    R[R_LJ] = (float)usti_v3_dot(e, e);
                 }
                 if (i + 1 < L->m && j + 1 < L->n) {
                     ust_vec3 b = usti_v3_sub(g->pos[w + L->n], P);
@@ -1267,7 +1274,7 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                     ust_vec3 d = usti_v3_sub(g->pos[w + 1], P);
                     ust_real a1 = UST_R(0.5) * usti_v3_len(usti_v3_cross(b, cc));
                     ust_real a2 = UST_R(0.5) * usti_v3_len(usti_v3_cross(cc, d));
-                    R[R_LD] = (float)usti_v3_len(cc);
+                    R[R_LD] = (float)usti_v3_dot(cc, cc);
                     R[R_ALO] = (float)a1;
                     R[R_AUP] = (float)a2;
                     mean += a1 + a2;
@@ -1409,7 +1416,7 @@ static void polar_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                     }
                     q = (size_t)((int)i + di) * L->n + (size_t)((int)j + dj);
                     {
-                        ust_real d = dist[u] + edge_len(L, cp[k], q);
+                        ust_real d = dist[u] + usti_sqrt(edge_len2(L, cp[k], q));
                         size_t rq = rep_of(c, L, q);
                         if (d < dist[rq]) {
                             dist[rq] = d;
@@ -1469,10 +1476,11 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                     dy = 0;
                     l2 = 1;
                 }
-                L->p[q].x = L->p[s].x + dx / l2 * t[0].c;
-                L->p[q].y = L->p[s].y + dy / l2 * t[0].c;
+                ust_real len = usti_sqrt(t[0].c2);
+                L->p[q].x = L->p[s].x + dx / l2 * len;
+                L->p[q].y = L->p[s].y + dy / l2 * len;
                 placed[q] = true;
-                dist[q] = t[0].c;
+                dist[q] = len;
                 done = 1;
             }
         }
@@ -1497,21 +1505,23 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                 for (q = 0; q < nt; q++) {
                     size_t Q = rep_of(c, L, t[q].q), R = rep_of(c, L, t[q].r);
                     ust_vec2 P;
-                    ust_real ex, ey, e, x, h, sc;
+                    ust_real ex, ey, e, x, h, sc, ta, tb;
                     if (Q == v || R == v || Q == R || !placed[Q] || !placed[R]) {
                         continue;
                     }
+                    ta = usti_sqrt(t[q].a2);
+                    tb = usti_sqrt(t[q].b2);
                     /* v is left of Q -> R: unfold the reference triangle, scaled to |QR| */
                     ex = L->p[R].x - L->p[Q].x;
                     ey = L->p[R].y - L->p[Q].y;
                     e = usti_sqrt(ex * ex + ey * ey);
-                    if (!(e > 0) || !(t[q].a > 0)) {
+                    if (!(e > 0) || !(ta > 0)) {
                         continue;
                     }
-                    x = (t[q].c * t[q].c - t[q].b * t[q].b + t[q].a * t[q].a) / (2 * t[q].a);
-                    h = t[q].c * t[q].c - x * x;
+                    x = (t[q].c2 - t[q].b2 + t[q].a2) / (2 * ta);
+                    h = t[q].c2 - x * x;
                     h = h > 0 ? usti_sqrt(h) : 0;
-                    sc = e / t[q].a;
+                    sc = e / ta;
                     ex /= e;
                     ey /= e;
                     P.x = L->p[Q].x + (ex * x - ey * h) * sc;
@@ -1519,7 +1529,7 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                     sx += P.x;
                     sy += P.y;
                     cnt += 1;
-                    key = usti_min(key, usti_min(dist[Q] + t[q].c, dist[R] + t[q].b));
+                    key = usti_min(key, usti_min(dist[Q] + usti_sqrt(t[q].c2), dist[R] + tb));
                 }
             }
             if (cnt > 0 && key < bkey) {
@@ -2207,13 +2217,13 @@ static void lvl_check(const rctx *c, int tag, int l)
             if (i + 1 < m && REF(L, v, R_LI) > 0) {
                 ust_vec2 Q = L->p[v + n];
                 double d = usti_sqrt((Q.x - P.x) * (Q.x - P.x) + (Q.y - P.y) * (Q.y - P.y));
-                double e = usti_fabs(d / REF(L, v, R_LI) - 1);
+                double e = usti_fabs(d / usti_sqrt(REF(L, v, R_LI)) - 1);
                 if (e > le) { le = e; wh = v; }
             }
             if (j + 1 < n && REF(L, v, R_LJ) > 0) {
                 ust_vec2 Q = L->p[v + 1];
                 double d = usti_sqrt((Q.x - P.x) * (Q.x - P.x) + (Q.y - P.y) * (Q.y - P.y));
-                double e = usti_fabs(d / REF(L, v, R_LJ) - 1);
+                double e = usti_fabs(d / usti_sqrt(REF(L, v, R_LJ)) - 1);
                 if (e > le) { le = e; wh = v; }
             }
             if (i + 1 < m && j + 1 < n) {
