@@ -119,6 +119,9 @@
 #endif
 #define KEEP_DISPLACE UST_R(0.05) /* stage 3: a displaced triangle keeps 5% of its area: the
                                    * flow may compress (a cup's wall halves) but not fold */
+#ifndef COARSE_CYCLE_SWEEPS
+#define COARSE_CYCLE_SWEEPS 8 /* ... and within a V-cycle (a correction: measured as good as 60) */
+#endif
 #ifndef COARSE_SWEEPS
 #define COARSE_SWEEPS 60 /* coarsest level: symmetric Gauss-Seidel sweeps per solve */
 #endif
@@ -313,14 +316,24 @@ static ust_real sarea(ust_vec2 a, ust_vec2 b, ust_vec2 c)
 static int tri_vertex(ust_real px, ust_real py, ust_vec2 q, ust_vec2 r, const fantri *t,
                       ust_real wa, ust_real *e, ust_real g[2], ust_real h[3])
 {
-    ust_real A = t->A, iA = UST_R(1.0) / A, a2 = t->a2, b2 = t->b2;
-    ust_real c2 = t->c2, i4A = UST_R(0.25) * iA;
+    /* area term wa (l - A)^2 / A; MIPS term A S / l - 2 A = S' / (4 l) - 2 A with S' = 4 A S
+     * the cotangent-weighted squared edges (cot = (b2 + c2 - a2) / 4A): one division
+     * 1 / (A l) gives both 1 / A and 1 / l */
+    ust_real A = t->A, a2 = t->a2, b2 = t->b2, c2 = t->c2;
     ust_real qx = q.x - px, qy = q.y - py, rx = r.x - px, ry = r.y - py;
-    ust_real l = UST_R(0.5) * (qx * ry - qy * rx);
+    ust_real l = UST_R(0.5) * (qx * ry - qy * rx), d = l - A;
     ust_real glx = UST_R(0.5) * (q.y - r.y), gly = UST_R(0.5) * (r.x - q.x);
-    ust_real res = l * iA - 1, wr = 2 * wa * res;
-    ust_real cp, cq, cr, S, gsx, gsy, hs, il, il2, dqr_x, dqr_y;
-    *e += wa * A * res * res;
+    ust_real iA, il, wr, cp, cq, cr, S, M, gsx, gsy, hs, il2, dqr_x, dqr_y;
+    if (l > 0) {
+        ust_real inv = UST_R(1.0) / (A * l);
+        iA = l * inv;
+        il = A * inv;
+    } else {
+        iA = UST_R(1.0) / A;
+        il = 0;
+    }
+    wr = 2 * wa * d * iA;
+    *e += wa * d * d * iA;
     if (g != NULL) {
         g[0] += wr * glx;
         g[1] += wr * gly;
@@ -334,30 +347,30 @@ static int tri_vertex(ust_real px, ust_real py, ust_vec2 q, ust_vec2 r, const fa
     if (!(l > 0)) {
         return 1;
     }
-    cp = (b2 + c2 - a2) * i4A;
-    cq = (a2 + c2 - b2) * i4A;
-    cr = (a2 + b2 - c2) * i4A;
+    cp = b2 + c2 - a2;
+    cq = a2 + c2 - b2;
+    cr = a2 + b2 - c2;
     dqr_x = q.x - r.x;
     dqr_y = q.y - r.y;
     S = UST_R(0.5) *
         (cp * (dqr_x * dqr_x + dqr_y * dqr_y) + cq * (rx * rx + ry * ry) +
          cr * (qx * qx + qy * qy));
-    il = UST_R(1.0) / l;
-    *e += A * (S * il - 2);
+    M = UST_R(0.25) * S * il;
+    *e += M - 2 * A;
     if (g == NULL) {
         return 0;
     }
     gsx = -(cq * rx + cr * qx);
     gsy = -(cq * ry + cr * qy);
-    il2 = il * il;
-    g[0] += A * (gsx * il - S * glx * il2);
-    g[1] += A * (gsy * il - S * gly * il2);
+    g[0] += UST_R(0.25) * il * gsx - M * il * glx;
+    g[1] += UST_R(0.25) * il * gsy - M * il * gly;
     if (h != NULL) {
-        ust_real s2 = 2 * S * il2 * il;
-        hs = cq + cr;
-        h[0] += A * (hs * il - 2 * gsx * glx * il2 + s2 * glx * glx);
-        h[1] += A * (-(gsx * gly + glx * gsy) * il2 + s2 * glx * gly);
-        h[2] += A * (hs * il - 2 * gsy * gly * il2 + s2 * gly * gly);
+        ust_real m2 = 2 * M * il * il, q4 = UST_R(0.25) * il * il;
+        hs = UST_R(0.25) * il * (cq + cr);
+        il2 = 2 * q4;
+        h[0] += hs - il2 * gsx * glx + m2 * glx * glx;
+        h[1] += -q4 * (gsx * gly + glx * gsy) + m2 * glx * gly;
+        h[2] += hs - il2 * gsy * gly + m2 * gly * gly;
     }
     return 0;
 }
@@ -1557,10 +1570,10 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
 
 /* The coarsest level (at most 7 x 7) is solved by COARSE_SWEEPS symmetric Gauss-Seidel
  * sweeps: a bounded cost, and as accurate here as a dense Newton solve (measured). */
-static void coarse_solve(rctx *c, lvl *L)
+static void coarse_solve(rctx *c, lvl *L, int sweeps)
 {
     int k;
-    for (k = 0; k < COARSE_SWEEPS; k++) {
+    for (k = 0; k < sweeps; k++) {
         sweep(c, L, k & 1);
     }
 }
@@ -1632,7 +1645,7 @@ static void vcycle(rctx *c, int l)
     int k, tries;
     float *tau_keep;
     if (l == c->nl - 1) {
-        coarse_solve(c, F);
+        coarse_solve(c, F, COARSE_CYCLE_SWEEPS);
         return;
     }
     for (k = 0; k < FAS_PRE; k++) {
@@ -2415,7 +2428,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
             size_t f1 = (size_t)-1, f2;
             if (march_guess(c, C, proj, best)) {
                 DUMP(1, C);
-                coarse_solve(c, C);
+                coarse_solve(c, C, COARSE_SWEEPS);
                 f1 = total_energy(c, C, &e1);
                 memcpy(keep, C->p, NC * sizeof(ust_vec2));
                 DUMP(3, C);
@@ -2423,7 +2436,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
             polar_guess(c, C, proj, best);
             sync_copies(c, C);
             DUMP(2, C);
-            coarse_solve(c, C);
+            coarse_solve(c, C, COARSE_SWEEPS);
             f2 = total_energy(c, C, &e2);
             DUMP(4, C);
             if (better(f1, e1, f2, e2)) {
