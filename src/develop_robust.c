@@ -1823,19 +1823,87 @@ static void poisson_row(const rctx *c, const lvl *L, size_t r, size_t ncp, ust_r
     *rhs = L->rhs != NULL ? RF(L->rhs[r]) : b / 3;
 }
 
-static void poisson_sweep(const rctx *c, lvl *L, int backward)
+/* poisson_row() of vertex (i, j) of level L; interior vertices with no welded copy read
+ * their 3 x 3 neighbourhood once (and divide once per triangle). */
+static void poisson_row_at(const rctx *c, const lvl *L, uint32_t i, uint32_t j, ust_real *diag,
+                           ust_real *off, ust_real *rhs)
 {
-    size_t N = (size_t)L->m * L->n, k;
-    for (k = 0; k < N; k++) {
-        size_t v = backward ? N - 1 - k : k, ncp;
-        ust_real d, o, b;
-        if (c->w != 0 && rep_of(c, L, v) != v) {
+    static const signed char tq[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, -1}, {-1, 0}, {0, -1}};
+    static const signed char tr[6][2] = {{1, 1}, {0, 1}, {-1, 0}, {0, -1}, {-1, -1}, {1, 0}};
+    uint32_t m = L->m, n = L->n;
+    size_t v = (size_t)i * n + j, ai[6];
+    const lvl *B = &c->L[c->base];
+    ust_vec2 X[3][3];
+    ust_real ph[3][3], d = 0, o = 0, b = 0;
+    int a, e, s;
+    if (i == 0 || j == 0 || i + 1 >= m || j + 1 >= n ||
+        (c->w != 0 && copies(c, L, v, c->cp) > 1)) {
+        poisson_row(c, L, v, copies(c, L, v, c->cp), diag, off, rhs);
+        return;
+    }
+    for (a = 0; a < 3; a++) {
+        for (e = 0; e < 3; e++) {
+            uint32_t ii = i + (uint32_t)a - 1, jj = j + (uint32_t)e - 1;
+            size_t u = (size_t)ii * n + jj, ub;
+            if (c->w != 0) {
+                u = usti_dev_rep(c->w, m, n, ii, jj);
+            }
+            ph[a][e] = phi_get(L, u);
+            if (L == B) {
+                X[a][e] = L->p[u];
+            } else {
+                uint32_t bi = L->rb[ii], bj = L->cb[jj];
+                ub = c->w != 0 ? usti_dev_rep(c->w, B->m, B->n, bi, bj) : (size_t)bi * B->n + bj;
+                X[a][e] = B->p[ub];
+            }
+        }
+    }
+    ai[0] = v * NREF + R_ALO;
+    ai[1] = v * NREF + R_AUP;
+    ai[2] = (v - n) * NREF + R_ALO;
+    ai[3] = (v - n - 1) * NREF + R_ALO;
+    ai[4] = (v - n - 1) * NREF + R_AUP;
+    ai[5] = (v - 1) * NREF + R_AUP;
+    for (s = 0; s < 6; s++) {
+        ust_real A = RF(L->ref[ai[s]]), cr2, cq, cr, inv;
+        ust_vec2 P = X[1][1], Q = X[1 + tq[s][0]][1 + tq[s][1]], R = X[1 + tr[s][0]][1 + tr[s][1]];
+        if (!(A > 0)) {
             continue;
         }
-        ncp = copies(c, L, v, c->cp);
-        poisson_row(c, L, v, ncp, &d, &o, &b);
-        if (d > 0) {
-            phi_set(L, v, (b + o) / d);
+        cr2 = (Q.x - P.x) * (R.y - P.y) - (Q.y - P.y) * (R.x - P.x);
+        b += UST_R(0.5) * cr2 - A;
+        if (!(cr2 > 0)) {
+            continue;
+        }
+        inv = UST_R(1.0) / cr2;
+        cq = ((P.x - Q.x) * (R.x - Q.x) + (P.y - Q.y) * (R.y - Q.y)) * inv;
+        cr = ((P.x - R.x) * (Q.x - R.x) + (P.y - R.y) * (Q.y - R.y)) * inv;
+        d += UST_R(0.5) * (cq + cr);
+        o += UST_R(0.5) * (cr * ph[1 + tq[s][0]][1 + tq[s][1]] +
+                           cq * ph[1 + tr[s][0]][1 + tr[s][1]]);
+    }
+    *diag = d;
+    *off = o;
+    *rhs = L->rhs != NULL ? RF(L->rhs[v]) : b / 3;
+}
+
+static void poisson_sweep(const rctx *c, lvl *L, int backward)
+{
+    uint32_t m = L->m, n = L->n, i, j, k, q;
+    for (k = 0; k < m; k++) {
+        i = backward ? m - 1 - k : k;
+        for (q = 0; q < n; q++) {
+            size_t v;
+            ust_real d, o, b;
+            j = backward ? n - 1 - q : q;
+            v = (size_t)i * n + j;
+            if (c->w != 0 && usti_dev_rep(c->w, m, n, i, j) != v) {
+                continue;
+            }
+            poisson_row_at(c, L, i, j, &d, &o, &b);
+            if (d > 0) {
+                phi_set(L, v, (b + o) / d);
+            }
         }
     }
 }
@@ -1863,13 +1931,11 @@ static void poisson_vcycle(rctx *c, int l)
     }
     for (v = 0; v < N; v++) {
         ust_real d, o, res, b;
-        size_t ncp;
         int np;
         if (c->w != 0 && rep_of(c, F, v) != v) {
             continue;
         }
-        ncp = copies(c, F, v, c->cp);
-        poisson_row(c, F, v, ncp, &d, &o, &b);
+        poisson_row_at(c, F, (uint32_t)(v / F->n), (uint32_t)(v % F->n), &d, &o, &b);
         res = b - (d * phi_get(F, v) - o);
         np = parents(c, F, C, v, par, wt);
         for (k = 0; k < np; k++) {
