@@ -56,14 +56,15 @@ size_t ust_develop_out_size(uint32_t m, uint32_t n)
            ust_arena_cost(UST_DEVELOP_STARTS_MAX * sizeof(size_t));
 }
 
-/* The framework's own temporaries after a method ran: per-triangle errors (float) and the
- * radix-select histogram, or the plateau marks of the placement. */
+/* The framework's own temporaries after a method ran: the part area of every triangle, and
+ * on top the plateau marks of the placement and its start search, or the per-triangle
+ * errors (float) and the radix-select histogram. */
 static size_t stats_scratch(uint32_t m, uint32_t n)
 {
     size_t T = 2 * (size_t)(m - 1) * (n - 1), N = (size_t)m * n;
     size_t a = ust_arena_cost(T * sizeof(float)) + ust_arena_cost(256 * sizeof(uint32_t));
     size_t b = ust_arena_cost(N) + usti_develop_find_starts_scratch_size(m, n);
-    return a > b ? a : b;
+    return ust_arena_cost(T * sizeof(ust_real)) + (a > b ? a : b);
 }
 
 size_t ust_develop_scratch_size(uint32_t m, uint32_t n)
@@ -752,6 +753,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     bool fallback = false;
     ust_develop_method used;
     float *err = NULL;
+    ust_real *a3t = NULL;
     if (g == NULL || o == NULL || b == NULL || out == NULL || scratch == NULL || out == scratch) {
         return ust_diag_set(diag, UST_EINVAL, "develop: NULL argument or out == scratch");
     }
@@ -859,32 +861,52 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             goto fail;
         }
     }
+    /* ---- figures: the part area of every triangle once (kept for the errors) */
+    a3t = UST_NEW(scratch, ust_real, T);
+    if (a3t == NULL) {
+        st = ust_arena_oom(scratch, diag, "develop: statistics");
+        goto fail;
+    }
+    ka3.s = ka3.c = 0;
+    for (i = 0; i + 1 < m; i++) {
+        for (j = 0; j + 1 < n; j++) {
+            size_t a = (size_t)i * n + j, t = 2 * ((size_t)i * (n - 1) + j);
+            ust_vec3 P = g->pos[a];
+            ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
+            ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
+            ust_real t0 = UST_R(0.5) * usti_v3_len(usti_v3_cross(u, w));
+            ust_real t1 = UST_R(0.5) * usti_v3_len(usti_v3_cross(w, x));
+            a3t[t] = t0 > tol ? t0 : -1;
+            a3t[t + 1] = t1 > tol ? t1 : -1;
+            if (t0 > tol) {
+                ksum_add(&ka3, t0);
+            }
+            if (t1 > tol) {
+                ksum_add(&ka3, t1);
+            }
+        }
+    }
+    a3 = ka3.s;
     if (used == UST_DEVELOP_ROBUST) {
         /* exact total area, mirror, placement under the punch face */
+        ust_arena_mark mr = ust_arena_save(scratch);
         unsigned char *reg = UST_NEW(scratch, unsigned char, N);
         size_t cnt = 0, np = 0;
-        ksum k2 = {0, 0}, k3 = {0, 0};
+        ksum k2 = {0, 0};
         if (reg == NULL) {
             st = ust_arena_oom(scratch, diag, "develop: placement");
             goto fail;
         }
         for (i = 0; i + 1 < m; i++) {
             for (j = 0; j + 1 < n; j++) {
-                size_t a = (size_t)i * n + j;
-                ust_vec3 P = g->pos[a];
-                ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
-                ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
-                ust_real t0 = UST_R(0.5) * usti_v3_len(usti_v3_cross(u, w));
-                ust_real t1 = UST_R(0.5) * usti_v3_len(usti_v3_cross(w, x));
+                size_t a = (size_t)i * n + j, t = 2 * ((size_t)i * (n - 1) + j);
                 const ust_vec2 *pa = &pos[a], *pb = &pos[a + n], *pc = &pos[a + n + 1];
                 const ust_vec2 *pd = &pos[a + 1];
-                if (t0 > tol) {
-                    ksum_add(&k3, t0);
+                if (a3t[t] > 0) {
                     ksum_add(&k2, UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
                                                 (pb->y - pa->y) * (pc->x - pa->x)));
                 }
-                if (t1 > tol) {
-                    ksum_add(&k3, t1);
+                if (a3t[t + 1] > 0) {
                     ksum_add(&k2, UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
                                                 (pc->y - pa->y) * (pd->x - pa->x)));
                 }
@@ -899,36 +921,31 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
         if (np < 3) {
             grow_region(welds, m, n, starts[0], reg);
         }
-        place(g, &fr, pos, k2.s > 0 ? usti_sqrt(k3.s / k2.s) : 1, sigma, reg);
-        ust_arena_restore(scratch, ms);
+        place(g, &fr, pos, k2.s > 0 ? usti_sqrt(a3 / k2.s) : 1, sigma, reg);
+        ust_arena_restore(scratch, mr);
     }
     err = UST_NEW(scratch, float, T);
     if (err == NULL) {
         st = ust_arena_oom(scratch, diag, "develop: statistics");
         goto fail;
     }
-    ka3.s = ka3.c = 0;
     for (i = 0; i + 1 < m; i++) {
         for (j = 0; j + 1 < n; j++) {
-            size_t a = (size_t)i * n + j, tv[2][3];
+            size_t a = (size_t)i * n + j, tv[2][3], ti = 2 * ((size_t)i * (n - 1) + j);
             int t;
             tv[0][0] = a, tv[0][1] = a + n, tv[0][2] = a + n + 1;
             tv[1][0] = a, tv[1][1] = a + n + 1, tv[1][2] = a + 1;
             for (t = 0; t < 2; t++) {
-                ust_vec3 P = g->pos[tv[t][0]];
-                ust_vec3 e1 = usti_v3_sub(g->pos[tv[t][1]], P);
-                ust_vec3 e2 = usti_v3_sub(g->pos[tv[t][2]], P);
-                ust_real A3 = UST_R(0.5) * usti_v3_len(usti_v3_cross(e1, e2));
+                ust_real A3 = a3t[ti + (size_t)t];
                 const ust_vec2 *p0 = &pos[tv[t][0]], *p1 = &pos[tv[t][1]], *p2 = &pos[tv[t][2]];
                 ust_real A2 = (ust_real)sigma * UST_R(0.5) *
                               ((p1->x - p0->x) * (p2->y - p0->y) -
                                (p1->y - p0->y) * (p2->x - p0->x));
                 ust_real e;
-                if (!(A3 > tol)) {
+                if (!(A3 > 0)) {
                     ndeg++;
                     continue;
                 }
-                ksum_add(&ka3, A3);
                 ksum_add(&ka2, A2);
                 nflip += A2 <= 0;
                 e = usti_fabs(A2 / A3 - 1);
@@ -937,7 +954,6 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             }
         }
     }
-    a3 = ka3.s;
     a2 = ka2.s;
     if (nt > 0) {
         uint32_t *hist = UST_NEW(scratch, uint32_t, 256);
