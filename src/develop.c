@@ -300,7 +300,7 @@ ust_status usti_develop_find_starts(const ust_grid *g, uint32_t welds, const ust
                                     size_t *count, unsigned char *plateau,
                                     size_t *plateau_count, ust_arena *scratch)
 {
-    uint32_t m = g->m, n = g->n;
+    uint32_t m = g->m, n = g->n, i, j;
     size_t N = (size_t)m * n, v, k, ns = 0, top = N, nplat = 0, it;
     ust_arena_mark mk = ust_arena_save(scratch);
     uint32_t *lab, *q;
@@ -311,13 +311,16 @@ ust_status usti_develop_find_starts(const ust_grid *g, uint32_t welds, const ust
         ust_arena_restore(scratch, mk);
         return UST_ENOMEM;
     }
-    for (v = 0; v < N; v++) {
-        ust_real z = usti_frame_height(fr, g->pos[v]);
-        zmin = usti_min(zmin, z);
-        zmax = usti_max(zmax, z);
-        if (is_rep(welds, m, n, v) && !open_v(welds, m, n, v) && z > ztop) {
-            ztop = z;
-            top = v;
+    for (v = 0, i = 0; i < m; i++) {
+        for (j = 0; j < n; j++, v++) {
+            ust_real z = usti_frame_height(fr, g->pos[v]);
+            zmin = usti_min(zmin, z);
+            zmax = usti_max(zmax, z);
+            if (z > ztop && usti_dev_rep(welds, m, n, i, j) == v &&
+                !open_boundary(welds, m, n, i, j)) {
+                ztop = z;
+                top = v;
+            }
         }
     }
     if (top == N) {
@@ -332,10 +335,13 @@ ust_status usti_develop_find_starts(const ust_grid *g, uint32_t welds, const ust
     }
     tol = o->plateau_tol * (zmax - zmin);
     ptol = o->peak_tol * (zmax - zmin);
-    for (v = 0; v < N; v++) {
-        lab[v] = (is_rep(welds, m, n, v) && usti_frame_height(fr, g->pos[v]) >= ztop - tol)
-                     ? LAB_TOP
-                     : LAB_NONE;
+    for (v = 0, i = 0; i < m; i++) {
+        for (j = 0; j < n; j++, v++) {
+            lab[v] = (usti_frame_height(fr, g->pos[v]) >= ztop - tol &&
+                      usti_dev_rep(welds, m, n, i, j) == v)
+                         ? LAB_TOP
+                         : LAB_NONE;
+        }
     }
     /* each top plateau component, the one holding `top` first */
     for (it = 0; it <= N && ns < cap; it++) {

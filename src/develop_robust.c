@@ -474,7 +474,7 @@ static bool step_safe(const rctx *c, const lvl *L, size_t r, const size_t *cp, s
 
 /* One Newton step for representative r: taken at once when step_safe(), else backtracked
  * until the local energy (fewest flipped triangles first) does not increase. */
-static void relax_vertex(rctx *c, lvl *L, size_t r)
+static bool relax_vertex(rctx *c, lvl *L, size_t r)
 {
     size_t ncp, k, f0, f1;
     ust_real e0, e1, g[2] = {0, 0}, h[3] = {0, 0, 0}, det, dx, dy, t = 1, px, py, tr;
@@ -485,13 +485,13 @@ static void relax_vertex(rctx *c, lvl *L, size_t r)
     f0 = local_energy(c, L, r, c->cp, ncp, px, py, &e0, g, h);
     tr = h[0] + h[2];
     if (!(tr > 0)) {
-        return;
+        return false;
     }
     h[0] += tr * UST_R(1e-7);
     h[2] += tr * UST_R(1e-7);
     det = h[0] * h[2] - h[1] * h[1];
     if (!(det > 0)) {
-        return;
+        return false;
     }
     dx = -(h[2] * g[0] - h[1] * g[1]) / det;
     dy = -(h[0] * g[1] - h[1] * g[0]) / det;
@@ -506,13 +506,14 @@ static void relax_vertex(rctx *c, lvl *L, size_t r)
             t *= UST_R(0.5);
         }
         if (tries == LINE_TRIES) {
-            return;
+            return false;
         }
     }
     for (k = 0; k < ncp; k++) {
         L->p[c->cp[k]].x = px + t * dx;
         L->p[c->cp[k]].y = py + t * dy;
     }
+    return true;
 }
 
 /* The largest |blank / part area - 1| over the fan of representative r (for polishing:
@@ -563,13 +564,18 @@ static bool fan_off_interior(const lvl *L, size_t v, ust_real skip)
     return false;
 }
 
-static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip)
+/* A Gauss-Seidel sweep over every representative, forward or backward. With skip > 0 (a
+ * polishing sweep) a vertex whose fan's area errors are all below skip is not relaxed, and
+ * `mv` (one byte per vertex, or NULL) marks the vertices moved in the previous sweep (bit
+ * 0) and in this one (bit 1): an interior vertex none of whose fan moved since it was last
+ * looked at is in the state it was then, and is passed over (the result is the same). */
+static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip, unsigned char *mv)
 {
     uint32_t m = L->m, n = L->n, i, j, k, q;
+    size_t N = (size_t)m * n, v;
     for (k = 0; k < m; k++) {
         i = backward ? m - 1 - k : k;
         for (q = 0; q < n; q++) {
-            size_t v;
             j = backward ? n - 1 - q : q;
             v = (size_t)i * n + j;
             if (c->w != 0 && rep_of(c, L, v) != v) {
@@ -578,6 +584,10 @@ static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip)
             if (skip > 0) {
                 bool inner = i > 0 && j > 0 && i + 1 < m && j + 1 < n;
                 if (inner && (c->w == 0 || copies(c, L, v, c->cp) == 1)) {
+                    if (mv != NULL && (mv[v] | mv[v + n] | mv[v + n + 1] | mv[v + 1] |
+                                       mv[v - n] | mv[v - n - 1] | mv[v - 1]) == 0) {
+                        continue;
+                    }
                     if (!fan_off_interior(L, v, skip)) {
                         continue;
                     }
@@ -585,14 +595,44 @@ static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip)
                     continue;
                 }
             }
-            relax_vertex(c, L, v);
+            if (relax_vertex(c, L, v) && mv != NULL) {
+                size_t t, ncp = copies(c, L, v, c->cp);
+                for (t = 0; t < ncp; t++) {
+                    mv[c->cp[t]] |= 2;
+                }
+            }
+        }
+    }
+    if (mv != NULL) {
+        for (v = 0; v < N; v++) {
+            mv[v] = (unsigned char)(mv[v] >> 1);
         }
     }
 }
 
+/* o->sweeps polishing sweeps (stage 4) on level l, alternating in direction. */
+static ust_status polish(rctx *c, int l, int sweeps, ust_arena *scratch, ust_diag *diag)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    lvl *L = &c->L[l];
+    size_t N = (size_t)L->m * L->n;
+    unsigned char *mv = UST_NEW(scratch, unsigned char, N);
+    int k;
+    if (mv == NULL) {
+        return ust_arena_oom(scratch, diag, "develop: polishing");
+    }
+    memset(mv, 1, N);
+    c->wa = W_AREA_POLISH;
+    for (k = 0; k < sweeps; k++) {
+        sweep_skip(c, L, k & 1, POLISH_SKIP, mv);
+    }
+    ust_arena_restore(scratch, mk);
+    return UST_OK;
+}
+
 static void sweep(rctx *c, lvl *L, int backward)
 {
-    sweep_skip(c, L, backward, 0);
+    sweep_skip(c, L, backward, 0, NULL);
 }
 
 /* Total energy of a level (its tau term included); returns the flipped triangles. */
@@ -2386,7 +2426,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     unsigned char *plateau;
     size_t N = (size_t)g->m * g->n, nstart = 0, nplat = 0, v, s0;
     ust_status st;
-    int l, k, K;
+    int l, K;
     c = UST_NEW(scratch, rctx, 1);
     if (c == NULL) {
         st = ust_arena_oom(scratch, diag, "develop");
@@ -2539,9 +2579,9 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         goto fail;
     }
     PROF(4, K == 0 ? pos : NULL);
-    c->wa = W_AREA_POLISH;
-    for (k = 0; k < o->sweeps; k++) {
-        sweep_skip(c, &c->L[K], k & 1, POLISH_SKIP);
+    st = polish(c, K, o->sweeps, scratch, diag);
+    if (st != UST_OK) {
+        goto fail;
     }
     PROF(5, K == 0 ? pos : NULL);
     /* ---- stage 5: the finer levels, each interpolated from the one below and polished */
@@ -2561,9 +2601,9 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
             }
         }
         PROF(7, l == 0 ? pos : NULL);
-        c->wa = W_AREA_POLISH;
-        for (k = 0; k < sw; k++) {
-            sweep_skip(c, &c->L[l], k & 1, POLISH_SKIP);
+        st = polish(c, l, sw, scratch, diag);
+        if (st != UST_OK) {
+            goto fail;
         }
         PROF(8, l == 0 ? pos : NULL);
     }
