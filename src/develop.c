@@ -56,15 +56,14 @@ size_t ust_develop_out_size(uint32_t m, uint32_t n)
            ust_arena_cost(UST_DEVELOP_STARTS_MAX * sizeof(size_t));
 }
 
-/* The framework's own temporaries after a method ran: the part area of every triangle, and
- * on top the plateau marks of the placement and its start search, or the per-triangle
- * errors (float) and the radix-select histogram. */
+/* The framework's own temporaries after a method ran: the placement's plateau marks (kept
+ * from the robust method), the part area of every triangle, the per-triangle errors
+ * (float) and the radix-select histogram. */
 static size_t stats_scratch(uint32_t m, uint32_t n)
 {
     size_t T = 2 * (size_t)(m - 1) * (n - 1), N = (size_t)m * n;
-    size_t a = ust_arena_cost(T * sizeof(float)) + ust_arena_cost(256 * sizeof(uint32_t));
-    size_t b = ust_arena_cost(N) + usti_develop_find_starts_scratch_size(m, n);
-    return ust_arena_cost(T * sizeof(ust_real)) + (a > b ? a : b);
+    return ust_arena_cost(N) + ust_arena_cost(T * sizeof(ust_real)) +
+           ust_arena_cost(T * sizeof(float)) + ust_arena_cost(256 * sizeof(uint32_t));
 }
 
 size_t ust_develop_scratch_size(uint32_t m, uint32_t n)
@@ -76,7 +75,7 @@ size_t ust_develop_scratch_size(uint32_t m, uint32_t n)
     N = (size_t)m * n;
     rot = 2 * ust_arena_cost(N * sizeof(ust_vec3)); /* the grid in the punch frame */
     th = rot + usti_develop_thesis_scratch_size(m, n);
-    ro = usti_develop_robust_scratch_size(m, n);
+    ro = ust_arena_cost(N) + usti_develop_robust_scratch_size(m, n); /* with the plateau */
     s = th > ro ? th : ro;
     if (stats_scratch(m, n) > s) {
         s = stats_scratch(m, n);
@@ -760,6 +759,8 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     ust_develop_method used;
     float *err = NULL;
     ust_real *a3t = NULL;
+    unsigned char *reg = NULL;
+    size_t nplat = 0;
     if (g == NULL || o == NULL || b == NULL || out == NULL || scratch == NULL || out == scratch) {
         return ust_diag_set(diag, UST_EINVAL, "develop: NULL argument or out == scratch");
     }
@@ -852,8 +853,13 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     }
     if (used == UST_DEVELOP_ROBUST) {
         ust_diag_clear(diag);
+        reg = UST_NEW(scratch, unsigned char, N); /* the placement's region, from the method */
+        if (reg == NULL) {
+            st = ust_arena_oom(scratch, diag, "develop: placement");
+            goto fail;
+        }
         st = usti_develop_robust(g, welds, &fr, o, pos, cc, starts, UST_DEVELOP_STARTS_MAX, &ns,
-                                 scratch, diag);
+                                 reg, &nplat, scratch, diag);
         if (st != UST_OK) {
             goto fail;
         }
@@ -894,15 +900,9 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     }
     a3 = ka3.s;
     if (used == UST_DEVELOP_ROBUST) {
-        /* exact total area, mirror, placement under the punch face */
-        ust_arena_mark mr = ust_arena_save(scratch);
-        unsigned char *reg = UST_NEW(scratch, unsigned char, N);
-        size_t cnt = 0, np = 0;
+        /* exact total area, mirror, placement under the punch face (the first start's
+         * plateau, or the start and its edge neighbours) */
         ksum k2 = {0, 0};
-        if (reg == NULL) {
-            st = ust_arena_oom(scratch, diag, "develop: placement");
-            goto fail;
-        }
         for (i = 0; i + 1 < m; i++) {
             for (j = 0; j + 1 < n; j++) {
                 size_t a = (size_t)i * n + j, t = 2 * ((size_t)i * (n - 1) + j);
@@ -918,17 +918,10 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
                 }
             }
         }
-        st = usti_develop_find_starts(g, welds, &fr, o, starts, UST_DEVELOP_STARTS_MAX, &cnt, reg,
-                                      &np, scratch);
-        if (st != UST_OK) {
-            (void)ust_arena_oom(scratch, diag, "develop: placement");
-            goto fail;
-        }
-        if (np < 3) {
+        if (nplat < 3) {
             grow_region(welds, m, n, starts[0], reg);
         }
         place(g, &fr, pos, k2.s > 0 ? usti_sqrt(a3 / k2.s) : 1, sigma, reg);
-        ust_arena_restore(scratch, mr);
     }
     err = UST_NEW(scratch, float, T);
     if (err == NULL) {

@@ -97,14 +97,15 @@ size_t usti_develop_find_starts_scratch_size(uint32_t m, uint32_t n);
  * welded UST_GRID_* bits; `fr` the punch frame. Writes pos[0..m*n-1] in a frame of its
  * own, counter-clockwise in parameter orientation (its initial guess is the projection,
  * mirrored in x when fr->sigma < 0): the framework mirrors it back, scales it and places
- * it. Adds to case_count[] and stores the start points as usti_develop_find_starts does.
+ * it. Adds to case_count[] and stores the start points, the first start's plateau marks
+ * (plateau[0..m*n-1], the caller's) and their count as usti_develop_find_starts does.
  * Uses only `scratch` (restored).
  * Returns UST_OK, UST_ENOMEM, UST_EDEGEN. Time and memory: O(m n). */
 ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_frame *fr,
                                const ust_develop_opts *o, ust_vec2 *pos,
                                size_t case_count[UST_CASE_COUNT], size_t *starts,
-                               size_t starts_cap, size_t *start_count, ust_arena *scratch,
-                               ust_diag *diag);
+                               size_t starts_cap, size_t *start_count, unsigned char *plateau,
+                               size_t *plateau_count, ust_arena *scratch, ust_diag *diag);
 
 /* Bytes of scratch usti_develop_robust needs at most for an m x n grid. */
 size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n);

@@ -156,7 +156,7 @@ struct lvl {
 };
 
 typedef struct rctx {
-    lvl L[LEVELS_MAX];
+    lvl *L;          /* the levels, finest first (nl of them) */
     int nl;
     int base;        /* the finest level of the current stage */
     int pcycles;
@@ -1154,17 +1154,17 @@ static size_t poisson_bytes(const plan *pl, int b)
 size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
 {
     plan pl;
-    size_t lev = 0, rows, keep[LEVELS_MAX], fas = 0, ph, N0, head, body, st, x;
+    size_t lev = 0, rows, keep[LEVELS_MAX], fas = 0, ph, head, body, st, x;
     int l, K;
     if (m < 2 || n < 2) {
         return 0;
     }
     make_plan(m, n, &pl);
     K = base_of(&pl);
-    N0 = (size_t)m * n;
     head = ust_arena_cost(sizeof(rctx));
-    st = usti_develop_find_starts_scratch_size(m, n) + ust_arena_cost(N0);
-    lev = ust_arena_cost(((m > n ? m : n) + 2) * sizeof(size_t));
+    st = usti_develop_find_starts_scratch_size(m, n);
+    lev = ust_arena_cost(((m > n ? m : n) + 2) * sizeof(size_t)) +
+          ust_arena_cost((size_t)pl.nl * sizeof(lvl));
     for (l = 0; l < pl.nl; l++) {
         lev += level_bytes(&pl, l);
     }
@@ -1196,8 +1196,7 @@ size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
         body = x > body ? x : body;
     }
     body = lev + rows + body;
-    body = body > lev + st ? body : lev + st; /* the report's start search runs on the levels */
-    return head + (st > body ? st : body);
+    return head + (st > body ? st : body); /* the start search runs before the levels */
 }
 
 /* ---- Setup ------------------------------------------------------------------------------ */
@@ -1293,7 +1292,11 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
     uint32_t i, j;
     make_plan(g->m, g->n, &pl);
     c->nl = pl.nl;
-    memset(c->L, 0, sizeof c->L);
+    c->L = UST_NEW(scratch, lvl, (size_t)pl.nl);
+    if (c->L == NULL) {
+        return UST_ENOMEM;
+    }
+    memset(c->L, 0, (size_t)pl.nl * sizeof(lvl));
     /* level 0 reference data from the part */
     {
         lvl *L = &c->L[0];
@@ -2418,12 +2421,11 @@ static ust_status area_steps(rctx *c, int base, int steps, int cycles, ust_arena
 ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_frame *fr,
                                const ust_develop_opts *o, ust_vec2 *pos,
                                size_t case_count[UST_CASE_COUNT], size_t *starts,
-                               size_t starts_cap, size_t *start_count, ust_arena *scratch,
-                               ust_diag *diag)
+                               size_t starts_cap, size_t *start_count, unsigned char *plateau,
+                               size_t *plateau_count, ust_arena *scratch, ust_diag *diag)
 {
     ust_arena_mark m0 = ust_arena_save(scratch), m1, m2, pm[LEVELS_MAX];
     rctx *c;
-    unsigned char *plateau;
     size_t N = (size_t)g->m * g->n, nstart = 0, nplat = 0, v, s0;
     ust_status st;
     int l, K;
@@ -2434,7 +2436,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     }
     memset(c, 0, sizeof *c);
     c->w = welds;
-    st = usti_develop_find_starts(g, welds, fr, o, starts, starts_cap, &nstart, NULL, &nplat,
+    st = usti_develop_find_starts(g, welds, fr, o, starts, starts_cap, &nstart, plateau, &nplat,
                                   scratch);
     if (st != UST_OK) {
         if (st == UST_ENOMEM) {
@@ -2611,20 +2613,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         c->L[l].p = NULL;
     }
     ust_arena_restore(scratch, m1);
-    /* ---- report: the cases, with the first start's plateau marked again (its marks were
-     * not kept through the method, to save a byte per vertex) */
-    ust_arena_restore(scratch, m1);
-    plateau = UST_NEW(scratch, unsigned char, N);
-    if (plateau == NULL) {
-        st = ust_arena_oom(scratch, diag, "develop");
-        goto fail;
-    }
-    st = usti_develop_find_starts(g, welds, fr, o, starts, starts_cap, &nstart, plateau, &nplat,
-                                  scratch);
-    if (st != UST_OK) {
-        (void)ust_arena_oom(scratch, diag, "develop: start points");
-        goto fail;
-    }
+    /* ---- report: the cases */
     for (v = 0; v < N; v++) {
         s0 = rep_of(c, &c->L[0], v);
         if (s0 != v) {
@@ -2644,6 +2633,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         case_count[UST_CASE_START]++;
     }
     *start_count = nstart;
+    *plateau_count = nplat;
     PROF(9, NULL);
     ust_arena_restore(scratch, m0);
     return UST_OK;
