@@ -42,7 +42,9 @@ typedef struct ust_develop_opts {
     ust_real epsilon;     /* common-normal condition number (4.2.1); default 0.3 */
     ust_vec3 direction;   /* punch direction; default (0, 0, 1): blank plane XY */
     ust_real plateau_tol; /* plateau: |z - z_max| <= plateau_tol * (z range); 1e-6 */
-    int sweeps;           /* robust method: final area-polishing sweeps; default 12 */
+    int sweeps;           /* robust method: area-polishing sweeps on its base grid and the
+                           * next finer one (a quarter of them on each finer grid after
+                           * that); default 12 */
     ust_real peak_tol;    /* a local maximum within peak_tol * (z range) of the top is a
                            * start point too (several peaks, 5.1.1); default 0.05 */
 } ust_develop_opts;
@@ -122,8 +124,8 @@ UST_API ust_develop_opts ust_develop_opts_default(void);
 UST_API size_t ust_develop_out_size(uint32_t m, uint32_t n);
 
 /* Bytes of `scratch` that ust_develop needs at most for an m x n grid with any method and
- * direction (0 if m or n is below 2 or the size overflows): about 48 m n (the robust
- * method itself about 42 m n; the thesis method with a punch direction other than +z
+ * direction (0 if m or n is below 2 or the size overflows): about 57 m n (the robust
+ * method itself 35 to 45 m n; the thesis method with a punch direction other than +z
  * first turns the grid into the punch frame, 48 m n, plus its own temporaries). */
 UST_API size_t ust_develop_scratch_size(uint32_t m, uint32_t n);
 

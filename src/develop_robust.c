@@ -18,44 +18,66 @@
  * A developable part (cylinder, cone, flat plateau) has an isometric development, where
  * both terms vanish: it is found exactly.
  *
- * How, in linear time (four stages, each a bounded number of O(m n) passes):
+ * How, in linear time. The full method (stages 2 to 4) runs on a base grid of about 48 x 48
+ * to 95 x 95 vertices whatever the grid size; every finer grid is then interpolated from
+ * the one below it and polished (stage 5). Each stage is a bounded number of passes:
  * 1. A hierarchy of coarser grids, each keeping every other row and column (the odd cell,
- *    if any, in the middle), down to at most 7 x 7. A coarse cell's reference data (edge
- *    lengths, the areas of its two triangles) come from a local development of the finer
- *    cells it covers, so that a developable part is developable on every level. Memory: the
- *    coarser levels sum to about a third of the finest.
- * 2. Full multigrid on E with w = 1 (well conditioned). On the coarsest grid the better of
- *    two initial guesses, a rigid unfolding from the start point (exact for a developable
- *    part) and geodesic polar coordinates about it (which never close a ring of a revolved
- *    part wrongly), then Gauss-Seidel sweeps. On each finer level: interpolation (each new
- *    vertex at its place in the local development of its coarse cell) and FAS V-cycles
- *    (Brandt's full approximation scheme) whose smoother is a Gauss-Seidel sweep of
- *    per-vertex Newton steps (the local energy is convex in the vertex) with backtracking.
- *    A V-cycle costs a fixed number of sweeps over its level and all coarser ones (4/3 of
- *    a level), the cycles per level are fixed, so O(m n) in all.
- * 3. Area redistribution (three steps): the blank is scaled to the part area, then the
- *    area misfit of every vertex (a third of its triangles' blank minus part areas) is
- *    removed to first order by the gradient of a potential phi with Laplace(phi) = misfit
- *    (the cotangent Laplacian of the current blank, Neumann boundary: Moser's
- *    construction); phi from two multigrid V-cycles on the same hierarchy. The step is cut
- *    to the largest fraction that keeps every triangle above 5% of its area, so nothing
- *    flips; it is computed and applied row by row (three rows of displacements).
- * 4. Area polishing: o->sweeps Gauss-Seidel sweeps on E with w = 1000 over the vertices
- *    whose triangles are still more than 0.2% off their area. This fixes how each cell's
- *    area splits between its two triangles, at the cost of a little shear.
+ *    if any, in the middle; the last step, to exactly 7, spreads its single cells evenly),
+ *    down to 7 x 7 (a revolved part keeps 6 sectors round its pole). Each coarse cell's
+ *    block of finer cells is developed into the plane (unfolded triangle by triangle);
+ *    a coarse edge's length is its mean developed length in the cells beside it, and a
+ *    coarse triangle's area that of a triangle with those side lengths (Heron), so the
+ *    coarse grid is a consistent metric: developable where the part is, and a developable
+ *    part's blank is isometric on every level. Lengths are stored squared (the energy and
+ *    the unfoldings need only squares). Edges between copies of a welded vertex have no
+ *    length, and an unfolding never starts from one (they fix no direction): at a pole the
+ *    coarse data stay finite (they were not, which folded a CAD dome with its pole on a v
+ *    edge). The base level is the coarsest whose sides are both at least BASE_SIDE.
+ * 2. Full multigrid on E with w = 1 (well conditioned), coarsest level up to the base. On
+ *    the coarsest grid two initial guesses, a rigid unfolding from the start point (exact
+ *    for a developable part) and geodesic polar coordinates about it (which never close a
+ *    ring of a revolved part wrongly), each solved by Gauss-Seidel sweeps; the better
+ *    solution (fewest flipped triangles, then lowest energy) is kept. On each finer level:
+ *    interpolation (prolong_dev: every new vertex carried by the affine map of the coarse
+ *    triangle it lies in, in its cell's development, onto that triangle's blank) and FAS
+ *    V-cycles (Brandt's full approximation scheme) whose smoother is a Gauss-Seidel sweep
+ *    of per-vertex Newton steps (the local energy is convex in the vertex) with
+ *    backtracking.
+ * 3. Area redistribution on the base (three steps): the blank is scaled to the part area,
+ *    then the area misfit of every vertex (a third of its triangles' blank minus part
+ *    areas) is removed to first order by the gradient of a potential phi with
+ *    Laplace(phi) = misfit (the cotangent Laplacian of the current blank, Neumann boundary:
+ *    Moser's construction); phi from two multigrid V-cycles on the levels below. The step
+ *    is cut to the largest fraction that keeps every triangle above 5% of its area, so
+ *    nothing flips; it is computed and applied row by row (three rows of displacements).
+ * 4. Area polishing on the base: o->sweeps Gauss-Seidel sweeps on E with w = 1000 over the
+ *    vertices whose triangles are still more than 0.2% off their area. This fixes how each
+ *    cell's area splits between its two triangles, at the cost of a little shear.
+ * 5. Each finer level in turn: interpolated from the one below (as in stage 2), then on the
+ *    first of them one redistribution step (one V-cycle), then polishing: o->sweeps sweeps
+ *    on the first, a quarter of that on the others. The large-scale shape and area come
+ *    from the base; what interpolation leaves is local, which polishing removes.
  * The framework then scales the blank to the exact polyhedral area and places it under the
  * punch. Every loop runs in a fixed order with fixed iteration counts: the result is
  * deterministic and identical on every platform with IEEE arithmetic.
+ *
+ * Cost. The base costs a fixed amount (about 20 to 40 ms on the development machine); each
+ * finer level a bounded number of passes: building its reference data and the coarse
+ * data above it (one development per coarse cell), one interpolation (one development per
+ * coarse cell) and a few polishing sweeps, which pass over vertices whose fan has not moved
+ * since they were last looked at. About 0.45 microseconds per vertex at 1000 x 1000, 2 at
+ * 200 x 200, 5 at 100 x 100 (where the base is a quarter of the grid): README.
  *
  * Welds (poles, seams) are handled by representatives: all copies of a welded vertex move
  * together and are updated from the union of their triangle fans.
  *
  * Memory: per finest vertex the positions (the caller's pos), 20 bytes of reference data
  * (float: lengths and areas need 1e-7 relative accuracy, far below any target), the
- * coarser levels (48 bytes per coarse vertex, about 16 per finest vertex) and the
- * temporaries of one stage at a time (at most 9 bytes): about 60 bytes per vertex with the
- * positions (measured: README). The number of passes makes it about 10 microseconds per
- * vertex on one core of the development machine.
+ * coarser levels (20 bytes per coarse vertex, about 7 per finest vertex), the positions of
+ * the levels between the finest and the base, and the temporaries of one stage at a time:
+ * a potential of 8 bytes per vertex on the level of a redistribution step, or one float
+ * per vertex while interpolating, or one byte while polishing. 52 to 64 bytes per vertex
+ * with the positions (measured: README).
  */
 #include "develop_internal.h"
 

@@ -409,6 +409,98 @@ void test_develop_targets_100(ustt *t)
     }
 }
 
+/* 200 x 200: the method's base grid is a sixteenth of the grid, and two finer grids are
+ * interpolated and polished (100 x 100 has one); every target holds but the pan's p99
+ * (1.17% measured, from 400 x 400 on within 1%: README), and the developable panels stay
+ * isometric, and the cup round, through both. About 0.1 s per part; skipped on small
+ * targets. */
+void test_develop_targets_200(ustt *t)
+{
+    size_t k;
+    if (ust_arena_remaining(&t->scratch) < ust_develop_scratch_size(200, 200) ||
+        ust_arena_remaining(&t->out) < 8 * 1024 * 1024) {
+        SKIP("arena too small for 200 x 200");
+    }
+    for (k = 0; k < sizeof targets / sizeof targets[0]; k++) {
+        double bound = targets[k].ok_from <= 200 ? 0.01 : 0.015; /* pan: 1.17% measured */
+#ifdef UST_REAL_FLOAT
+        bound *= 1.5;
+#endif
+        check_target(t, &targets[k], 200, bound);
+        if (t->failed) {
+            return;
+        }
+    }
+    {
+        static const int parts[2] = {USTT_CYLINDER, USTT_CONE};
+        for (k = 0; k < 2; k++) {
+            ust_grid g;
+            ust_blank b;
+            ust_arena_mark mk = ust_arena_save(&t->out);
+            CHECK_OK(ustt_shape_grid((ustt_shape)parts[k], 200, 200, &g, &t->out));
+            CHECK_OK(develop(t, &g, &b));
+            CHECK(max_stretch(&g, &b) <= TOL_STRETCH);
+            ust_arena_restore(&t->out, mk);
+        }
+    }
+    {
+        ust_grid g;
+        ust_blank b;
+        CHECK_OK(ustt_shape_grid(USTT_CUP, 200, 200, &g, &t->out));
+        CHECK_OK(develop(t, &g, &b));
+        CHECK(roundness(&b) <= 0.01);
+    }
+}
+
+/* The CAD dome (a pole on its v1 edge, its seam in u) and cup (pole on u0, seam in v)
+ * of fixtures/iges, tessellated on square and oblong grids: no flipped triangle. The
+ * dome folded before (245 flipped triangles at 100 x 100, 469 at 200 x 200): the coarse
+ * reference data round its pole were not finite. The p99 bound is loose on purpose (5%:
+ * the dome is within 0.7%, the cup within 3.5% on these grids); the flips are the test. */
+void test_develop_cad_poles(ustt *t)
+{
+    static const char *const files[2] = {"fixtures/iges/dome.igs", "fixtures/iges/cup.igs"};
+    static const uint32_t grids[5][2] = {{50, 50}, {100, 100}, {200, 200}, {60, 90}, {90, 60}};
+    int f, k;
+    if (ust_arena_remaining(&t->scratch) < ust_develop_scratch_size(200, 200) ||
+        ust_arena_remaining(&t->out) < 16 * 1024 * 1024) {
+        SKIP("arena too small for 200 x 200");
+    }
+    for (f = 0; f < 2; f++) {
+        size_t len;
+        const char *text = ustt_load(t, files[f], &len);
+        ust_iges doc;
+        ust_nurbs_surface srf;
+        long si;
+        if (text == NULL) {
+            SKIP("fixtures/iges not readable here");
+        }
+        CHECK_OK(ust_iges_parse(text, len, &doc, &t->out, &t->scratch, NULL));
+        si = ust_iges_surface_largest(&doc);
+        CHECK(si >= 0);
+        CHECK_OK(ust_iges_surface_get(&doc, doc.surfaces[si].de, 0, &srf, &t->out, &t->scratch,
+                                      NULL));
+        for (k = 0; k < 5; k++) {
+            ust_grid g;
+            ust_blank b;
+            ust_arena_mark mk = ust_arena_save(&t->out);
+            CHECK_OK(ust_grid_tessellate(&srf, grids[k][0], grids[k][1], NULL, &g, &t->out,
+                                         &t->scratch, NULL));
+            CHECK(g.flags != 0); /* a pole and a seam */
+            CHECK_OK(develop(t, &g, &b));
+            if (ustt_verbose() || b.flipped_triangles != 0) {
+                ustt_printf("develop %s %ux%u: %zu flipped, p99 %g\n", files[f],
+                            (unsigned)g.m, (unsigned)g.n, b.flipped_triangles,
+                            (double)b.tri_err_p99);
+            }
+            CHECK(b.flipped_triangles == 0);
+            CHECK(dabs((double)b.area_diff_pct) <= TOL_AREA_PCT);
+            CHECK((double)b.tri_err_p99 <= 0.05);
+            ust_arena_restore(&t->out, mk);
+        }
+    }
+}
+
 /* 1000 x 1000, every part: about 10 s each on the host, so only on request
  * (UNSTAMP_TEST_BIG=1); the measured figures are in the README table. */
 void test_develop_targets_1000(ustt *t)
