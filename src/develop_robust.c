@@ -148,14 +148,6 @@
 #define COARSE_SWEEPS 60 /* coarsest level: symmetric Gauss-Seidel sweeps per solve */
 #endif
 
-#ifdef USTI_DEV_PROF
-void usti_dev_prof(int stage, const ust_vec2 *p);
-void usti_dev_mem(int stage, size_t hw);
-#define PROF(k, p) (usti_dev_prof(k, p), usti_dev_mem(k, ust_arena_high_water(scratch)), \
-                    ust_arena_reset_high_water(scratch))
-#else
-#define PROF(k, p) ((void)0)
-#endif
 
 typedef struct lvl lvl;
 struct lvl {
@@ -1231,6 +1223,11 @@ size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
  * lengths make none (rounding at a pole) keeps its share of the finer areas (block). */
 static ust_real heron(ust_real a2, ust_real b2, ust_real c2);
 
+static ust_real dist2sq(ust_vec2 a, ust_vec2 b)
+{
+    return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
+}
+
 static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
 {
     uint32_t I, J, mc = C->m, nc = C->n;
@@ -1247,11 +1244,11 @@ static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
             d1 = P[bi][0];
             d2 = P[bi][bj];
             d3 = P[0][bj];
-            Rf[V * NREF + R_LD] = (float)((d2.x - d0.x) * (d2.x - d0.x) + (d2.y - d0.y) * (d2.y - d0.y));
-            Rf[V * NREF + R_LI] += (float)((d1.x - d0.x) * (d1.x - d0.x) + (d1.y - d0.y) * (d1.y - d0.y));
-            Rf[(V + 1) * NREF + R_LI] += (float)((d2.x - d3.x) * (d2.x - d3.x) + (d2.y - d3.y) * (d2.y - d3.y));
-            Rf[V * NREF + R_LJ] += (float)((d3.x - d0.x) * (d3.x - d0.x) + (d3.y - d0.y) * (d3.y - d0.y));
-            Rf[(V + nc) * NREF + R_LJ] += (float)((d2.x - d1.x) * (d2.x - d1.x) + (d2.y - d1.y) * (d2.y - d1.y));
+            Rf[V * NREF + R_LD] = (float)dist2sq(d2, d0);
+            Rf[V * NREF + R_LI] += (float)dist2sq(d1, d0);
+            Rf[(V + 1) * NREF + R_LI] += (float)dist2sq(d2, d3);
+            Rf[V * NREF + R_LJ] += (float)dist2sq(d3, d0);
+            Rf[(V + nc) * NREF + R_LJ] += (float)dist2sq(d2, d1);
         }
     }
     for (I = 0; I < mc; I++) {
@@ -2346,51 +2343,6 @@ static void redistribute(rctx *c)
     }
 }
 
-#ifdef USTI_DEV_PROF
-void usti_dev_lvl(int tag, int l, double len_err, double area_err, size_t where);
-static void lvl_check(const rctx *c, int tag, int l)
-{
-    const lvl *L = &c->L[l];
-    uint32_t m = L->m, n = L->n, i, j;
-    double le = 0, ae = 0;
-    size_t wh = 0;
-    for (i = 0; i < m; i++) {
-        for (j = 0; j < n; j++) {
-            size_t v = (size_t)i * n + j;
-            ust_vec2 P = L->p[v];
-            if (i + 1 < m && REF(L, v, R_LI) > 0) {
-                ust_vec2 Q = L->p[v + n];
-                double d = usti_sqrt((Q.x - P.x) * (Q.x - P.x) + (Q.y - P.y) * (Q.y - P.y));
-                double e = usti_fabs(d / usti_sqrt(REF(L, v, R_LI)) - 1);
-                if (e > le) { le = e; wh = v; }
-            }
-            if (j + 1 < n && REF(L, v, R_LJ) > 0) {
-                ust_vec2 Q = L->p[v + 1];
-                double d = usti_sqrt((Q.x - P.x) * (Q.x - P.x) + (Q.y - P.y) * (Q.y - P.y));
-                double e = usti_fabs(d / usti_sqrt(REF(L, v, R_LJ)) - 1);
-                if (e > le) { le = e; wh = v; }
-            }
-            if (i + 1 < m && j + 1 < n) {
-                if (REF(L, v, R_ALO) > 0) {
-                    double e = usti_fabs(sarea(P, L->p[v + n], L->p[v + n + 1]) / REF(L, v, R_ALO) - 1);
-                    ae = e > ae ? e : ae;
-                }
-                if (REF(L, v, R_AUP) > 0) {
-                    double e = usti_fabs(sarea(P, L->p[v + n + 1], L->p[v + 1]) / REF(L, v, R_AUP) - 1);
-                    ae = e > ae ? e : ae;
-                }
-            }
-        }
-    }
-    usti_dev_lvl(tag, l, le, ae, wh);
-}
-#define LCHECK(tag, l) lvl_check(c, tag, l)
-void usti_dev_dump(int tag, uint32_t m, uint32_t n, const ust_vec2 *p, const float *ref);
-#define DUMP(tag, L) usti_dev_dump(tag, (L)->m, (L)->n, (L)->p, (L)->ref)
-#else
-#define LCHECK(tag, l) ((void)0)
-#define DUMP(tag, L) ((void)0)
-#endif
 
 /* ---- The cascade ----------------------------------------------------------------------- */
 
@@ -2473,24 +2425,11 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         st = ust_arena_oom(scratch, diag, "develop");
         goto fail;
     }
-    PROF(0, NULL);
     st = build_levels(c, g, pos, scratch);
     if (st != UST_OK) {
         (void)ust_arena_oom(scratch, diag, "develop: grid hierarchy");
         goto fail;
     }
-    PROF(1, NULL);
-#ifdef USTI_DEV_PROF
-    for (l = 0; l < c->nl; l++) {
-        size_t NL = (size_t)c->L[l].m * c->L[l].n, q;
-        for (q = 0; q < NL * NREF; q++) {
-            if (!usti_isfinite(RF(c->L[l].ref[q])) || RF(c->L[l].ref[q]) < 0 || RF(c->L[l].ref[q]) > 1e6) {
-                usti_dev_lvl(100 + (int)(q % NREF), l, (double)(q / NREF / c->L[l].n), (double)(q / NREF % c->L[l].n), q / NREF);
-                break;
-            }
-        }
-    }
-#endif
     /* ---- stage 2: full multigrid on the balanced energy, coarsest level to the base */
     m1 = ust_arena_save(scratch);
     {
@@ -2557,36 +2496,28 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
             ust_real e1 = UST_REAL_MAX, e2;
             size_t f1 = (size_t)-1, f2;
             if (march_guess(c, C, proj, best)) {
-                DUMP(1, C);
                 coarse_solve(c, C, COARSE_SWEEPS);
                 f1 = total_energy(c, C, &e1);
                 memcpy(keep, C->p, NC * sizeof(ust_vec2));
-                DUMP(3, C);
             }
             polar_guess(c, C, proj, best);
             sync_copies(c, C);
-            DUMP(2, C);
             coarse_solve(c, C, COARSE_SWEEPS);
             f2 = total_energy(c, C, &e2);
-            DUMP(4, C);
             if (better(f1, e1, f2, e2)) {
                 memcpy(C->p, keep, NC * sizeof(ust_vec2));
             }
         }
     }
-    LCHECK(0, c->nl - 1);
-    PROF(2, NULL);
     for (l = c->nl - 2; l >= K; l--) {
         int cyc, ncyc = l == 0 ? FMG_CYCLES_FINE : l == 1 ? FMG_CYCLES_1 : FMG_CYCLES;
         st = prolong(c, l, scratch, diag);
         if (st != UST_OK) {
             goto fail;
         }
-        LCHECK(1, l);
         for (cyc = 0; cyc < ncyc; cyc++) {
             vcycle(c, l);
         }
-        LCHECK(2, l);
     }
     for (l = 0; l < c->nl; l++) {
         c->L[l].tau = NULL;
@@ -2596,18 +2527,15 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         }
     }
     ust_arena_restore(scratch, m2);
-    PROF(3, NULL);
     /* ---- stages 3 and 4 on the base level: area redistribution and polishing */
     st = area_steps(c, K, POISSON_STEPS, POISSON_CYCLES, scratch, diag);
     if (st != UST_OK) {
         goto fail;
     }
-    PROF(4, K == 0 ? pos : NULL);
     st = polish(c, K, o->sweeps, scratch, diag);
     if (st != UST_OK) {
         goto fail;
     }
-    PROF(5, K == 0 ? pos : NULL);
     /* ---- stage 5: the finer levels, each interpolated from the one below and polished */
     for (l = K - 1; l >= 0; l--) {
         int sw = l == K - 1 ? o->sweeps : (o->sweeps + 3) / 4;
@@ -2617,19 +2545,16 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         }
         c->L[l + 1].p = NULL;
         ust_arena_restore(scratch, pm[l + 1]);
-        PROF(6, l == 0 ? pos : NULL);
         if (l == K - 1) {
             st = area_steps(c, l, 1, 1, scratch, diag);
             if (st != UST_OK) {
                 goto fail;
             }
         }
-        PROF(7, l == 0 ? pos : NULL);
         st = polish(c, l, sw, scratch, diag);
         if (st != UST_OK) {
             goto fail;
         }
-        PROF(8, l == 0 ? pos : NULL);
     }
     for (l = 1; l < c->nl; l++) {
         c->L[l].p = NULL;
@@ -2656,7 +2581,6 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     }
     *start_count = nstart;
     *plateau_count = nplat;
-    PROF(9, NULL);
     ust_arena_restore(scratch, m0);
     return UST_OK;
 fail:
