@@ -501,14 +501,15 @@ void test_develop_cad_poles(ustt *t)
     }
 }
 
-/* 1000 x 1000, every part: about 10 s each on the host, so only on request
+/* 1000 x 1000, every part: about 1 s each on the host (most of it building the grids), so
+ * only on request
  * (UNSTAMP_TEST_BIG=1); the measured figures are in the README table. */
 void test_develop_targets_1000(ustt *t)
 {
 #ifdef USTT_HOSTED
     size_t k;
     if (getenv("UNSTAMP_TEST_BIG") == NULL) {
-        SKIP("1000 x 1000 targets: set UNSTAMP_TEST_BIG=1 (about 90 s)");
+        SKIP("1000 x 1000 targets: set UNSTAMP_TEST_BIG=1 (about 8 s)");
     }
     if (ust_arena_remaining(&t->scratch) < ust_develop_scratch_size(1000, 1000)) {
         SKIP("arena too small for 1000 x 1000");
