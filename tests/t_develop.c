@@ -502,8 +502,7 @@ void test_develop_cad_poles(ustt *t)
 }
 
 /* 1000 x 1000, every part: about 1 s each on the host (most of it building the grids), so
- * only on request
- * (UNSTAMP_TEST_BIG=1); the measured figures are in the README table. */
+ * only on request (UNSTAMP_TEST_BIG=1); the measured figures are in the README table. */
 void test_develop_targets_1000(ustt *t)
 {
 #ifdef USTT_HOSTED
