@@ -56,14 +56,14 @@ size_t ust_develop_out_size(uint32_t m, uint32_t n)
            ust_arena_cost(UST_DEVELOP_STARTS_MAX * sizeof(size_t));
 }
 
-/* The framework's own temporaries after a method ran: per-triangle errors (float) and the
- * radix-select histogram, or the plateau marks of the placement. */
+/* The framework's own temporaries after a method ran: the placement's plateau marks (kept
+ * from the robust method), the part area of every triangle, the per-triangle errors
+ * (float) and the radix-select histogram. */
 static size_t stats_scratch(uint32_t m, uint32_t n)
 {
     size_t T = 2 * (size_t)(m - 1) * (n - 1), N = (size_t)m * n;
-    size_t a = ust_arena_cost(T * sizeof(float)) + ust_arena_cost(256 * sizeof(uint32_t));
-    size_t b = ust_arena_cost(N) + usti_develop_find_starts_scratch_size(m, n);
-    return a > b ? a : b;
+    return ust_arena_cost(N) + ust_arena_cost(T * sizeof(ust_real)) +
+           ust_arena_cost(T * sizeof(float)) + ust_arena_cost(256 * sizeof(uint32_t));
 }
 
 size_t ust_develop_scratch_size(uint32_t m, uint32_t n)
@@ -75,7 +75,7 @@ size_t ust_develop_scratch_size(uint32_t m, uint32_t n)
     N = (size_t)m * n;
     rot = 2 * ust_arena_cost(N * sizeof(ust_vec3)); /* the grid in the punch frame */
     th = rot + usti_develop_thesis_scratch_size(m, n);
-    ro = usti_develop_robust_scratch_size(m, n);
+    ro = ust_arena_cost(N) + usti_develop_robust_scratch_size(m, n); /* with the plateau */
     s = th > ro ? th : ro;
     if (stats_scratch(m, n) > s) {
         s = stats_scratch(m, n);
@@ -117,9 +117,21 @@ static uint32_t detect_welds(const ust_grid *g, ust_real tol)
     return f;
 }
 
+/* A revolved part whose grid has two distinct vertices round its seam (3 wide): each ring
+ * is two opposite points, so the grid is a cross-section through the axis covered twice,
+ * not an approximation of the part, and its disc cannot be laid flat (the two sectors
+ * round the pole would lie on the same side of their common edges). */
+static ust_status narrow_seam(uint32_t m, uint32_t n, ust_diag *diag)
+{
+    return ust_diag_set(diag, UST_EDEGEN, "develop: a %ux%u grid has only two distinct points "
+                                          "round its closed seam; a revolved part needs at "
+                                          "least 4 grid lines round it", (unsigned)m,
+                        (unsigned)n);
+}
+
 /* Which of the flags are welded (the disc rule of ust_develop); UST_EDEGEN for a closed
- * surface. */
-static ust_status choose_welds(uint32_t f, uint32_t *w, ust_diag *diag)
+ * surface or a seam too narrow (narrow_seam). */
+static ust_status choose_welds(uint32_t f, uint32_t m, uint32_t n, uint32_t *w, ust_diag *diag)
 {
     uint32_t poles_u = f & (UST_GRID_COLLAPSED_U0 | UST_GRID_COLLAPSED_U1);
     uint32_t poles_v = f & (UST_GRID_COLLAPSED_V0 | UST_GRID_COLLAPSED_V1);
@@ -134,6 +146,9 @@ static ust_status choose_welds(uint32_t f, uint32_t *w, ust_diag *diag)
                                                   "poles) has no boundary to develop");
         }
         if (poles_u != 0) {
+            if (n <= 3) {
+                return narrow_seam(m, n, diag);
+            }
             r |= UST_GRID_SEAM_V;
         }
     }
@@ -143,6 +158,9 @@ static ust_status choose_welds(uint32_t f, uint32_t *w, ust_diag *diag)
                                                   "poles) has no boundary to develop");
         }
         if (poles_v != 0) {
+            if (m <= 3) {
+                return narrow_seam(m, n, diag);
+            }
             r |= UST_GRID_SEAM_U;
         }
     }
@@ -281,7 +299,7 @@ ust_status usti_develop_find_starts(const ust_grid *g, uint32_t welds, const ust
                                     size_t *count, unsigned char *plateau,
                                     size_t *plateau_count, ust_arena *scratch)
 {
-    uint32_t m = g->m, n = g->n;
+    uint32_t m = g->m, n = g->n, i, j;
     size_t N = (size_t)m * n, v, k, ns = 0, top = N, nplat = 0, it;
     ust_arena_mark mk = ust_arena_save(scratch);
     uint32_t *lab, *q;
@@ -292,13 +310,16 @@ ust_status usti_develop_find_starts(const ust_grid *g, uint32_t welds, const ust
         ust_arena_restore(scratch, mk);
         return UST_ENOMEM;
     }
-    for (v = 0; v < N; v++) {
-        ust_real z = usti_frame_height(fr, g->pos[v]);
-        zmin = usti_min(zmin, z);
-        zmax = usti_max(zmax, z);
-        if (is_rep(welds, m, n, v) && !open_v(welds, m, n, v) && z > ztop) {
-            ztop = z;
-            top = v;
+    for (v = 0, i = 0; i < m; i++) {
+        for (j = 0; j < n; j++, v++) {
+            ust_real z = usti_frame_height(fr, g->pos[v]);
+            zmin = usti_min(zmin, z);
+            zmax = usti_max(zmax, z);
+            if (z > ztop && usti_dev_rep(welds, m, n, i, j) == v &&
+                !open_boundary(welds, m, n, i, j)) {
+                ztop = z;
+                top = v;
+            }
         }
     }
     if (top == N) {
@@ -313,10 +334,13 @@ ust_status usti_develop_find_starts(const ust_grid *g, uint32_t welds, const ust
     }
     tol = o->plateau_tol * (zmax - zmin);
     ptol = o->peak_tol * (zmax - zmin);
-    for (v = 0; v < N; v++) {
-        lab[v] = (is_rep(welds, m, n, v) && usti_frame_height(fr, g->pos[v]) >= ztop - tol)
-                     ? LAB_TOP
-                     : LAB_NONE;
+    for (v = 0, i = 0; i < m; i++) {
+        for (j = 0; j < n; j++, v++) {
+            lab[v] = (usti_frame_height(fr, g->pos[v]) >= ztop - tol &&
+                      usti_dev_rep(welds, m, n, i, j) == v)
+                         ? LAB_TOP
+                         : LAB_NONE;
+        }
     }
     /* each top plateau component, the one holding `top` first */
     for (it = 0; it <= N && ns < cap; it++) {
@@ -612,6 +636,21 @@ static float select_kth(const float *x, size_t n, size_t k, uint32_t *hist)
     }
 }
 
+/* ---- Compensated sums ------------------------------------------------------------------ *
+ * Area totals add m n terms: a plain float sum drifts by about sqrt(m n) units in the last
+ * place, which is more than the float build's blank-to-part area agreement. Kahan's
+ * compensated sum keeps them to a few units (deterministic with -ffp-contract=off). */
+typedef struct ksum {
+    ust_real s, c;
+} ksum;
+
+static void ksum_add(ksum *k, ust_real x)
+{
+    ust_real y = x - k->c, t = k->s + y;
+    k->c = (t - k->s) - y;
+    k->s = t;
+}
+
 /* ---- Placement of a robust blank -------------------------------------------------------- */
 
 /* Scales pos to area `want` about the origin, mirrors it when the part is clockwise seen
@@ -711,6 +750,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     ust_vec2 *pos, *outl;
     size_t *starts;
     ust_real lo[3], hi[3], diagl, a3 = 0, a2 = 0, sproj = 0, mean, tol;
+    ksum ka3 = {0, 0}, ka2 = {0, 0};
     ust_real p99 = 0, emax = 0, per = 0;
     ust_vec2 bmin, bmax;
     ust_status st;
@@ -718,6 +758,9 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     bool fallback = false;
     ust_develop_method used;
     float *err = NULL;
+    ust_real *a3t = NULL;
+    unsigned char *reg = NULL;
+    size_t nplat = 0;
     if (g == NULL || o == NULL || b == NULL || out == NULL || scratch == NULL || out == scratch) {
         return ust_diag_set(diag, UST_EINVAL, "develop: NULL argument or out == scratch");
     }
@@ -765,18 +808,19 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             ust_vec3 P = g->pos[a];
             ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
             ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
-            a3 += UST_R(0.5) *
-                  (usti_v3_len(usti_v3_cross(u, w)) + usti_v3_len(usti_v3_cross(w, x)));
+            ksum_add(&ka3, UST_R(0.5) * (usti_v3_len(usti_v3_cross(u, w)) +
+                                         usti_v3_len(usti_v3_cross(w, x))));
             sproj += usti_v3_dot(usti_v3_add(usti_v3_cross(u, w), usti_v3_cross(w, x)), fr.d);
         }
     }
+    a3 = ka3.s;
     mean = a3 / (ust_real)T;
     if (!(mean > 0) || !usti_isfinite(a3)) {
         return ust_diag_set(diag, UST_EDEGEN, "develop: the grid has no area (every triangle "
                                               "is degenerate)");
     }
     flags = g->flags != 0 ? g->flags : detect_welds(g, diagl * UST_DEVELOP_WELD_REL);
-    st = choose_welds(flags, &welds, diag);
+    st = choose_welds(flags, m, n, &welds, diag);
     if (st != UST_OK) {
         return st;
     }
@@ -809,8 +853,13 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     }
     if (used == UST_DEVELOP_ROBUST) {
         ust_diag_clear(diag);
+        reg = UST_NEW(scratch, unsigned char, N); /* the placement's region, from the method */
+        if (reg == NULL) {
+            st = ust_arena_oom(scratch, diag, "develop: placement");
+            goto fail;
+        }
         st = usti_develop_robust(g, welds, &fr, o, pos, cc, starts, UST_DEVELOP_STARTS_MAX, &ns,
-                                 scratch, diag);
+                                 reg, &nplat, scratch, diag);
         if (st != UST_OK) {
             goto fail;
         }
@@ -824,77 +873,79 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             goto fail;
         }
     }
-    if (used == UST_DEVELOP_ROBUST) {
-        /* exact total area, mirror, placement under the punch face */
-        unsigned char *reg = UST_NEW(scratch, unsigned char, N);
-        size_t cnt = 0, np = 0;
-        ust_real s2 = 0, s3 = 0;
-        if (reg == NULL) {
-            st = ust_arena_oom(scratch, diag, "develop: placement");
-            goto fail;
+    /* ---- figures: the part area of every triangle once (kept for the errors) */
+    a3t = UST_NEW(scratch, ust_real, T);
+    if (a3t == NULL) {
+        st = ust_arena_oom(scratch, diag, "develop: statistics");
+        goto fail;
+    }
+    ka3.s = ka3.c = 0;
+    for (i = 0; i + 1 < m; i++) {
+        for (j = 0; j + 1 < n; j++) {
+            size_t a = (size_t)i * n + j, t = 2 * ((size_t)i * (n - 1) + j);
+            ust_vec3 P = g->pos[a];
+            ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
+            ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
+            ust_real t0 = UST_R(0.5) * usti_v3_len(usti_v3_cross(u, w));
+            ust_real t1 = UST_R(0.5) * usti_v3_len(usti_v3_cross(w, x));
+            a3t[t] = t0 > tol ? t0 : -1;
+            a3t[t + 1] = t1 > tol ? t1 : -1;
+            if (t0 > tol) {
+                ksum_add(&ka3, t0);
+            }
+            if (t1 > tol) {
+                ksum_add(&ka3, t1);
+            }
         }
+    }
+    a3 = ka3.s;
+    if (used == UST_DEVELOP_ROBUST) {
+        /* exact total area, mirror, placement under the punch face (the first start's
+         * plateau, or the start and its edge neighbours) */
+        ksum k2 = {0, 0};
         for (i = 0; i + 1 < m; i++) {
             for (j = 0; j + 1 < n; j++) {
-                size_t a = (size_t)i * n + j;
-                ust_vec3 P = g->pos[a];
-                ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
-                ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
-                ust_real t0 = UST_R(0.5) * usti_v3_len(usti_v3_cross(u, w));
-                ust_real t1 = UST_R(0.5) * usti_v3_len(usti_v3_cross(w, x));
+                size_t a = (size_t)i * n + j, t = 2 * ((size_t)i * (n - 1) + j);
                 const ust_vec2 *pa = &pos[a], *pb = &pos[a + n], *pc = &pos[a + n + 1];
                 const ust_vec2 *pd = &pos[a + 1];
-                if (t0 > tol) {
-                    s3 += t0;
-                    s2 += UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
-                                        (pb->y - pa->y) * (pc->x - pa->x));
+                if (a3t[t] > 0) {
+                    ksum_add(&k2, UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
+                                                (pb->y - pa->y) * (pc->x - pa->x)));
                 }
-                if (t1 > tol) {
-                    s3 += t1;
-                    s2 += UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
-                                        (pc->y - pa->y) * (pd->x - pa->x));
+                if (a3t[t + 1] > 0) {
+                    ksum_add(&k2, UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
+                                                (pc->y - pa->y) * (pd->x - pa->x)));
                 }
             }
         }
-        st = usti_develop_find_starts(g, welds, &fr, o, starts, UST_DEVELOP_STARTS_MAX, &cnt, reg,
-                                      &np, scratch);
-        if (st != UST_OK) {
-            (void)ust_arena_oom(scratch, diag, "develop: placement");
-            goto fail;
-        }
-        if (np < 3) {
+        if (nplat < 3) {
             grow_region(welds, m, n, starts[0], reg);
         }
-        place(g, &fr, pos, s2 > 0 ? usti_sqrt(s3 / s2) : 1, sigma, reg);
-        ust_arena_restore(scratch, ms);
+        place(g, &fr, pos, k2.s > 0 ? usti_sqrt(a3 / k2.s) : 1, sigma, reg);
     }
     err = UST_NEW(scratch, float, T);
     if (err == NULL) {
         st = ust_arena_oom(scratch, diag, "develop: statistics");
         goto fail;
     }
-    a3 = 0;
     for (i = 0; i + 1 < m; i++) {
         for (j = 0; j + 1 < n; j++) {
-            size_t a = (size_t)i * n + j, tv[2][3];
+            size_t a = (size_t)i * n + j, tv[2][3], ti = 2 * ((size_t)i * (n - 1) + j);
             int t;
             tv[0][0] = a, tv[0][1] = a + n, tv[0][2] = a + n + 1;
             tv[1][0] = a, tv[1][1] = a + n + 1, tv[1][2] = a + 1;
             for (t = 0; t < 2; t++) {
-                ust_vec3 P = g->pos[tv[t][0]];
-                ust_vec3 e1 = usti_v3_sub(g->pos[tv[t][1]], P);
-                ust_vec3 e2 = usti_v3_sub(g->pos[tv[t][2]], P);
-                ust_real A3 = UST_R(0.5) * usti_v3_len(usti_v3_cross(e1, e2));
+                ust_real A3 = a3t[ti + (size_t)t];
                 const ust_vec2 *p0 = &pos[tv[t][0]], *p1 = &pos[tv[t][1]], *p2 = &pos[tv[t][2]];
                 ust_real A2 = (ust_real)sigma * UST_R(0.5) *
                               ((p1->x - p0->x) * (p2->y - p0->y) -
                                (p1->y - p0->y) * (p2->x - p0->x));
                 ust_real e;
-                if (!(A3 > tol)) {
+                if (!(A3 > 0)) {
                     ndeg++;
                     continue;
                 }
-                a3 += A3;
-                a2 += A2;
+                ksum_add(&ka2, A2);
                 nflip += A2 <= 0;
                 e = usti_fabs(A2 / A3 - 1);
                 emax = usti_max(emax, e);
@@ -902,6 +953,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             }
         }
     }
+    a2 = ka2.s;
     if (nt > 0) {
         uint32_t *hist = UST_NEW(scratch, uint32_t, 256);
         size_t k = (size_t)usti_floor(UST_R(0.99) * (ust_real)nt);
@@ -972,106 +1024,8 @@ fail:
     return st;
 }
 
-/* ---- Retry on the transposed grid --------------------------------------------------------
- * The robust method's multigrid sweeps and its front order follow the grid's index order, and
- * on some parameterisations (a CAD dome with its pole on a v edge and its seam in u) the
- * first run folds. Swapping i and j changes that order and the diagonal of every cell, so a
- * folded or badly distorted robust result is developed once more on the transposed grid and
- * the better of the two is kept (fewer flipped triangles, then the smaller 99th percentile
- * of |A2/A3 - 1|). Cost: only when the first result is poor; scratch then holds the
- * transposed grid (24 to 48 bytes per vertex) for the second run. */
-
-#define DEVELOP_RETRY_P99 UST_R(0.05)
-
-static uint32_t transpose_flags(uint32_t f)
-{
-    uint32_t t = 0;
-    t |= (f & UST_GRID_COLLAPSED_U0) ? UST_GRID_COLLAPSED_V0 : 0u;
-    t |= (f & UST_GRID_COLLAPSED_U1) ? UST_GRID_COLLAPSED_V1 : 0u;
-    t |= (f & UST_GRID_COLLAPSED_V0) ? UST_GRID_COLLAPSED_U0 : 0u;
-    t |= (f & UST_GRID_COLLAPSED_V1) ? UST_GRID_COLLAPSED_U1 : 0u;
-    t |= (f & UST_GRID_SEAM_U) ? UST_GRID_SEAM_V : 0u;
-    t |= (f & UST_GRID_SEAM_V) ? UST_GRID_SEAM_U : 0u;
-    return t;
-}
-
-static bool blank_better(const ust_blank *a, const ust_blank *b)
-{
-    if (a->flipped_triangles != b->flipped_triangles) {
-        return a->flipped_triangles < b->flipped_triangles;
-    }
-    return a->tri_err_p99 < b->tri_err_p99;
-}
-
 ust_status ust_develop(const ust_grid *g, const ust_develop_opts *o, ust_blank *b,
                        ust_arena *out, ust_arena *scratch, ust_diag *diag)
 {
-    ust_blank first, second;
-    ust_arena_mark after_first, ms;
-    ust_grid gt;
-    uint32_t m, n, i, j;
-    size_t k;
-    ust_status st = develop_once(g, o, &first, out, scratch, diag);
-    if (st != UST_OK) {
-        return st;
-    }
-    if (first.method != UST_DEVELOP_ROBUST ||
-        (first.flipped_triangles == 0 && first.tri_err_p99 <= DEVELOP_RETRY_P99)) {
-        *b = first;
-        return UST_OK;
-    }
-    m = g->m;
-    n = g->n;
-    after_first = ust_arena_save(out);
-    ms = ust_arena_save(scratch);
-    gt = *g;
-    gt.m = n;
-    gt.n = m;
-    gt.u0 = g->v0;
-    gt.u1 = g->v1;
-    gt.v0 = g->u0;
-    gt.v1 = g->u1;
-    gt.flags = transpose_flags(g->flags);
-    gt.pos = UST_NEW(scratch, ust_vec3, (size_t)m * n);
-    gt.nrm = g->nrm != NULL ? UST_NEW(scratch, ust_vec3, (size_t)m * n) : NULL;
-    if (gt.pos == NULL || (g->nrm != NULL && gt.nrm == NULL)) {
-        /* Out of memory for the retry: the first result stands. */
-        ust_arena_restore(scratch, ms);
-        *b = first;
-        return UST_OK;
-    }
-    for (i = 0; i < m; i++) {
-        for (j = 0; j < n; j++) {
-            gt.pos[(size_t)j * m + i] = g->pos[(size_t)i * n + j];
-            if (gt.nrm != NULL) {
-                gt.nrm[(size_t)j * m + i] = g->nrm[(size_t)i * n + j];
-            }
-        }
-    }
-    if (develop_once(&gt, o, &second, out, scratch, NULL) == UST_OK &&
-        blank_better(&second, &first) && second.outline_count <= outline_cap(m, n) &&
-        second.start_count <= UST_DEVELOP_STARTS_MAX) {
-        /* Keep the second: its positions back in the original order, into the first's
-         * buffers (allocated before it), then release the second's. */
-        for (i = 0; i < m; i++) {
-            for (j = 0; j < n; j++) {
-                first.pos[(size_t)i * n + j] = second.pos[(size_t)j * m + i];
-            }
-        }
-        memcpy(first.outline, second.outline, second.outline_count * sizeof(ust_vec2));
-        for (k = 0; k < second.start_count; k++) {
-            size_t t = second.starts[k];
-            first.starts[k] = (t % m) * n + t / m;
-        }
-        second.pos = first.pos;
-        second.outline = first.outline;
-        second.starts = first.starts;
-        second.m = m;
-        second.n = n;
-        first = second;
-    }
-    ust_arena_restore(out, after_first);
-    ust_arena_restore(scratch, ms);
-    *b = first;
-    return UST_OK;
+    return develop_once(g, o, b, out, scratch, diag);
 }

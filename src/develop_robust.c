@@ -18,77 +18,136 @@
  * A developable part (cylinder, cone, flat plateau) has an isometric development, where
  * both terms vanish: it is found exactly.
  *
- * How, in linear time (four stages, each a bounded number of O(m n) passes):
+ * How, in linear time. The full method (stages 2 to 4) runs on a base grid of about 48 x 48
+ * to 95 x 95 vertices whatever the grid size; every finer grid is then interpolated from
+ * the one below it and polished (stage 5). Each stage is a bounded number of passes:
  * 1. A hierarchy of coarser grids, each keeping every other row and column (the odd cell,
- *    if any, in the middle), down to at most 7 x 7. A coarse cell's reference data (edge
- *    lengths, the areas of its two triangles) come from a local development of the finer
- *    cells it covers, so that a developable part is developable on every level. Memory: the
- *    coarser levels sum to about a third of the finest.
- * 2. Full multigrid on E with w = 1 (well conditioned). On the coarsest grid the better of
- *    two initial guesses, a rigid unfolding from the start point (exact for a developable
- *    part) and geodesic polar coordinates about it (which never close a ring of a revolved
- *    part wrongly), then Gauss-Seidel sweeps. On each finer level: interpolation (each new
- *    vertex at its place in the local development of its coarse cell) and FAS V-cycles
- *    (Brandt's full approximation scheme) whose smoother is a Gauss-Seidel sweep of
- *    per-vertex Newton steps (the local energy is convex in the vertex) with backtracking.
- *    A V-cycle costs a fixed number of sweeps over its level and all coarser ones (4/3 of
- *    a level), the cycles per level are fixed, so O(m n) in all.
- * 3. Area redistribution (three steps): the blank is scaled to the part area, then the
- *    area misfit of every vertex (a third of its triangles' blank minus part areas) is
- *    removed to first order by the gradient of a potential phi with Laplace(phi) = misfit
- *    (the cotangent Laplacian of the current blank, Neumann boundary: Moser's
- *    construction); phi from two multigrid V-cycles on the same hierarchy. The step is cut
- *    to the largest fraction that keeps every triangle above 5% of its area, so nothing
- *    flips; it is computed and applied row by row (three rows of displacements).
- * 4. Area polishing: o->sweeps Gauss-Seidel sweeps on E with w = 1000 over the vertices
- *    whose triangles are still more than 0.2% off their area. This fixes how each cell's
- *    area splits between its two triangles, at the cost of a little shear.
+ *    if any, in the middle; the last step, to exactly 7, spreads its single cells evenly),
+ *    down to 7 x 7 (a revolved part keeps 6 sectors round its pole). Each coarse cell's
+ *    block of finer cells is developed into the plane (unfolded triangle by triangle);
+ *    a coarse edge's length is its mean developed length in the cells beside it, and a
+ *    coarse triangle's area that of a triangle with those side lengths (Heron), so the
+ *    coarse grid is a consistent metric: developable where the part is, and a developable
+ *    part's blank is isometric on every level. Lengths are stored squared (the energy and
+ *    the unfoldings need only squares). Edges between copies of a welded vertex have no
+ *    length, and an unfolding never starts from one (they fix no direction): at a pole the
+ *    coarse data stay finite (they were not, which folded a CAD dome with its pole on a v
+ *    edge). The base level is the coarsest whose sides are both at least BASE_SIDE.
+ * 2. Full multigrid on E with w = 1 (well conditioned), coarsest level up to the base. On
+ *    the coarsest grid two initial guesses, a rigid unfolding from the start point (exact
+ *    for a developable part) and geodesic polar coordinates about it (which never close a
+ *    ring of a revolved part wrongly), each solved by Gauss-Seidel sweeps; the better
+ *    solution (fewest flipped triangles, then lowest energy) is kept. On each finer level:
+ *    interpolation (prolong_dev: every new vertex carried by the affine map of the coarse
+ *    triangle it lies in, in its cell's development, onto that triangle's blank) and FAS
+ *    V-cycles (Brandt's full approximation scheme) whose smoother is a Gauss-Seidel sweep
+ *    of per-vertex Newton steps (the local energy is convex in the vertex) with
+ *    backtracking.
+ * 3. Area redistribution on the base (three steps): the blank is scaled to the part area,
+ *    then the area misfit of every vertex (a third of its triangles' blank minus part
+ *    areas) is removed to first order by the gradient of a potential phi with
+ *    Laplace(phi) = misfit (the cotangent Laplacian of the current blank, Neumann boundary:
+ *    Moser's construction); phi from two multigrid V-cycles on the levels below. The step
+ *    is cut to the largest fraction that keeps every triangle above 5% of its area, so
+ *    nothing flips; it is computed and applied row by row (three rows of displacements).
+ * 4. Area polishing on the base: o->sweeps Gauss-Seidel sweeps on E with w = 1000 over the
+ *    vertices whose triangles are still more than 0.2% off their area. This fixes how each
+ *    cell's area splits between its two triangles, at the cost of a little shear.
+ * 5. Each finer level in turn: interpolated from the one below (as in stage 2), then on the
+ *    first of them one redistribution step (one V-cycle), then polishing: o->sweeps sweeps
+ *    on the first, a quarter of that on the others. The large-scale shape and area come
+ *    from the base; what interpolation leaves is local, which polishing removes.
  * The framework then scales the blank to the exact polyhedral area and places it under the
  * punch. Every loop runs in a fixed order with fixed iteration counts: the result is
  * deterministic and identical on every platform with IEEE arithmetic.
+ *
+ * Cost. The base costs a fixed amount (about 20 to 40 ms on the development machine); each
+ * finer level a bounded number of passes: building its reference data and the coarse
+ * data above it (one development per coarse cell), one interpolation (one development per
+ * coarse cell) and a few polishing sweeps, which pass over vertices whose fan has not moved
+ * since they were last looked at. About 0.45 microseconds per vertex at 1000 x 1000, 2 at
+ * 200 x 200, 5 at 100 x 100 (where the base is a quarter of the grid): README.
  *
  * Welds (poles, seams) are handled by representatives: all copies of a welded vertex move
  * together and are updated from the union of their triangle fans.
  *
  * Memory: per finest vertex the positions (the caller's pos), 20 bytes of reference data
  * (float: lengths and areas need 1e-7 relative accuracy, far below any target), the
- * coarser levels (48 bytes per coarse vertex, about 16 per finest vertex) and the
- * temporaries of one stage at a time (at most 9 bytes): about 60 bytes per vertex with the
- * positions (measured: README). The number of passes makes it about 10 microseconds per
- * vertex on one core of the development machine.
+ * coarser levels (20 bytes per coarse vertex, about 7 per finest vertex), the positions of
+ * the levels between the finest and the base, and the temporaries of one stage at a time:
+ * a potential of 8 bytes per vertex on the level of a redistribution step, or one float
+ * per vertex while interpolating, or one byte while polishing. 52 to 64 bytes per vertex
+ * with the positions (measured: README).
  */
 #include "develop_internal.h"
 
 /* ---- Tuning ------------------------------------------------------------------------- *
  * Fixed so that the method is deterministic and its cost bounded; values measured on the
  * analytic test parts (tests/t_develop.c), see README "Blank development". */
-#define NREF 5            /* per vertex: Li, Lj, Ld, Alo, Aup */
+#define NREF 5            /* per vertex: Li^2, Lj^2, Ld^2, Alo, Aup */
 #define LEVELS_MAX 24     /* 2^22 > UST_GRID_MAX: enough levels for any grid */
 #define COARSE_SIDE 7     /* the coarsest level is at most 7 x 7: resolves a revolved part's
                            * sectors well enough, and its solve is cheap */
+#ifndef W_AREA_F0
 #define W_AREA_F0 1       /* area weight of stage 2: balanced with shape, well conditioned */
+#endif
+#ifndef W_AREA_POLISH
 #define W_AREA_POLISH 1000 /* area weight of stage 4: per-triangle area errors ~1e-3 */
+#endif
+#ifndef FAS_PRE
 #define FAS_PRE 2         /* smoothing sweeps before and after each coarse correction */
+#endif
+#ifndef FAS_POST
 #define FAS_POST 2
+#endif
+#ifndef FMG_CYCLES
 #define FMG_CYCLES 6      /* V-cycles per level of the full multigrid, coarse levels (cheap:
                            * they shape the blank's large scale, e.g. a cup's roundness) */
+#endif
+#ifndef FMG_CYCLES_1
 #define FMG_CYCLES_1 3    /* on level 1 (a quarter of the finest: not cheap any more) */
+#endif
+#ifndef FMG_CYCLES_FINE
 #define FMG_CYCLES_FINE 1 /* and on the finest level */
+#endif
+/* unfold(): a base shorter than 1e-10 of the other sides is a point */
+#define UNFOLD_DEGEN UST_R(1e-20)
+#ifndef BASE_SIDE
+#define BASE_SIDE 48      /* the base level: the coarsest with both sides >= 48 */
+#endif
+#ifndef LINE_TRIES
 #define LINE_TRIES 5      /* backtracking halvings of a vertex step */
+#endif
+#ifndef POISSON_STEPS
 #define POISSON_STEPS 3   /* stage 3 */
+#endif
 #ifndef POLISH_SKIP
 #define POLISH_SKIP UST_R(2e-3) /* stage 4 leaves vertices whose triangles are within 0.2% */
 #endif
+#ifndef POISSON_CYCLES
 #define POISSON_CYCLES 2
+#endif
+#ifndef POISSON_SMOOTH
 #define POISSON_SMOOTH 2
+#endif
+#ifndef POISSON_COARSE
 #define POISSON_COARSE 40
+#endif
 #define TAU_SLOPE UST_R(0.1) /* stage 3: step fractions of neighbouring rows differ by 0.1 at
                               * most, so a row damped near a pole eases off over ten rows */
+#ifndef TAU_PASSES
 #define TAU_PASSES 6      /* stage 3: checks of the final positions before one fraction is
                            * used everywhere */
+#endif
 #define KEEP_DISPLACE UST_R(0.05) /* stage 3: a displaced triangle keeps 5% of its area: the
                                    * flow may compress (a cup's wall halves) but not fold */
+#ifndef COARSE_CYCLE_SWEEPS
+#define COARSE_CYCLE_SWEEPS 8 /* ... and within a V-cycle (a correction: measured as good as 60) */
+#endif
+#ifndef COARSE_SWEEPS
 #define COARSE_SWEEPS 60 /* coarsest level: symmetric Gauss-Seidel sweeps per solve */
+#endif
+
 
 typedef struct lvl lvl;
 struct lvl {
@@ -99,24 +158,22 @@ struct lvl {
     uint32_t *rj;    /* ... and of each column */
     int32_t *fr;     /* levels >= 1: per finer row, its row here, or -(I+1) between I, I+1 */
     int32_t *fc;     /* ... per finer column */
-    float *cw;       /* levels >= 1: per cell, the finer centre vertex's weights w0, w1 and
-                      * its triangle (0 lower, 1 upper); w0 < 0 if the cell has no centre */
     float *tau;      /* FAS: 2 per vertex, the coarse-level right-hand side (NULL when
                       * the level is the finest of the current cycle) */
     float *tau_buf;  /* FAS: its storage */
     ust_real *phi;   /* Poisson, finest level: potential (full precision: the displacement
                       * is its gradient over triangles a few micrometres wide at a pole) */
     float *phic;     /* Poisson, coarser levels: potential corrections */
-    uint32_t *ri0;   /* levels >= 1: finest-level index of each row (coarse positions are
-                      * the finest ones there while stage 3 runs) */
-    uint32_t *rj0;   /* ... and of each column */
-    const struct lvl *fine; /* the finest level (for those positions) */
     float *rhs;      /* Poisson: right-hand side */
+    uint32_t *rb;    /* levels >= 1: the row of the stage 3 base level of each row ... */
+    uint32_t *cb;    /* ... and its column of each column (set_base) */
 };
 
 typedef struct rctx {
-    lvl L[LEVELS_MAX];
+    lvl *L;          /* the levels, finest first (nl of them) */
     int nl;
+    int base;        /* the finest level of the current stage */
+    int pcycles;
     uint32_t w;      /* welds */
     ust_real wa;     /* current area weight */
     size_t *cp;      /* copy list buffer (max(m, n) + 2 entries) */
@@ -127,7 +184,7 @@ typedef struct rctx {
 
 typedef struct fantri {
     size_t q, r;     /* the other two corners, counter-clockwise after the vertex */
-    ust_real a, b, c, A; /* |qr|, |pr|, |pq| and part area */
+    ust_real a2, b2, c2, A; /* |qr|^2, |pr|^2, |pq|^2 and part area */
 } fantri;
 
 #define RF(x) ((ust_real)(x))
@@ -208,25 +265,25 @@ static int fan(const lvl *L, size_t v, fantri *t)
     if (i + 1 < m && j + 1 < n) {
         t[k].q = v + n;
         t[k].r = v + n + 1;
-        t[k].a = REF(L, v + n, R_LJ);
-        t[k].b = REF(L, v, R_LD);
-        t[k].c = REF(L, v, R_LI);
+        t[k].a2 = REF(L, v + n, R_LJ);
+        t[k].b2 = REF(L, v, R_LD);
+        t[k].c2 = REF(L, v, R_LI);
         t[k].A = REF(L, v, R_ALO);
         k += t[k].A > 0;
         t[k].q = v + n + 1;
         t[k].r = v + 1;
-        t[k].a = REF(L, v + 1, R_LI);
-        t[k].b = REF(L, v, R_LJ);
-        t[k].c = REF(L, v, R_LD);
+        t[k].a2 = REF(L, v + 1, R_LI);
+        t[k].b2 = REF(L, v, R_LJ);
+        t[k].c2 = REF(L, v, R_LD);
         t[k].A = REF(L, v, R_AUP);
         k += t[k].A > 0;
     }
     if (i > 0 && j + 1 < n) {
         t[k].q = v + 1;
         t[k].r = v - n;
-        t[k].a = REF(L, v - n, R_LD);
-        t[k].b = REF(L, v - n, R_LI);
-        t[k].c = REF(L, v, R_LJ);
+        t[k].a2 = REF(L, v - n, R_LD);
+        t[k].b2 = REF(L, v - n, R_LI);
+        t[k].c2 = REF(L, v, R_LJ);
         t[k].A = REF(L, v - n, R_ALO);
         k += t[k].A > 0;
     }
@@ -234,25 +291,25 @@ static int fan(const lvl *L, size_t v, fantri *t)
         size_t w = v - n - 1;
         t[k].q = w;
         t[k].r = v - 1;
-        t[k].a = REF(L, w, R_LI);
-        t[k].b = REF(L, v - 1, R_LJ);
-        t[k].c = REF(L, w, R_LD);
+        t[k].a2 = REF(L, w, R_LI);
+        t[k].b2 = REF(L, v - 1, R_LJ);
+        t[k].c2 = REF(L, w, R_LD);
         t[k].A = REF(L, w, R_ALO);
         k += t[k].A > 0;
         t[k].q = v - n;
         t[k].r = w;
-        t[k].a = REF(L, w, R_LJ);
-        t[k].b = REF(L, w, R_LD);
-        t[k].c = REF(L, v - n, R_LI);
+        t[k].a2 = REF(L, w, R_LJ);
+        t[k].b2 = REF(L, w, R_LD);
+        t[k].c2 = REF(L, v - n, R_LI);
         t[k].A = REF(L, w, R_AUP);
         k += t[k].A > 0;
     }
     if (i + 1 < m && j > 0) {
         t[k].q = v - 1;
         t[k].r = v + n;
-        t[k].a = REF(L, v - 1, R_LD);
-        t[k].b = REF(L, v, R_LI);
-        t[k].c = REF(L, v - 1, R_LJ);
+        t[k].a2 = REF(L, v - 1, R_LD);
+        t[k].b2 = REF(L, v, R_LI);
+        t[k].c2 = REF(L, v - 1, R_LJ);
         t[k].A = REF(L, v - 1, R_AUP);
         k += t[k].A > 0;
     }
@@ -273,14 +330,24 @@ static ust_real sarea(ust_vec2 a, ust_vec2 b, ust_vec2 c)
 static int tri_vertex(ust_real px, ust_real py, ust_vec2 q, ust_vec2 r, const fantri *t,
                       ust_real wa, ust_real *e, ust_real g[2], ust_real h[3])
 {
-    ust_real A = t->A, iA = UST_R(1.0) / A, a2 = t->a * t->a, b2 = t->b * t->b;
-    ust_real c2 = t->c * t->c, i4A = UST_R(0.25) * iA;
+    /* area term wa (l - A)^2 / A; MIPS term A S / l - 2 A = S' / (4 l) - 2 A with S' = 4 A S
+     * the cotangent-weighted squared edges (cot = (b2 + c2 - a2) / 4A): one division
+     * 1 / (A l) gives both 1 / A and 1 / l */
+    ust_real A = t->A, a2 = t->a2, b2 = t->b2, c2 = t->c2;
     ust_real qx = q.x - px, qy = q.y - py, rx = r.x - px, ry = r.y - py;
-    ust_real l = UST_R(0.5) * (qx * ry - qy * rx);
+    ust_real l = UST_R(0.5) * (qx * ry - qy * rx), d = l - A;
     ust_real glx = UST_R(0.5) * (q.y - r.y), gly = UST_R(0.5) * (r.x - q.x);
-    ust_real res = l * iA - 1, wr = 2 * wa * res;
-    ust_real cp, cq, cr, S, gsx, gsy, hs, il, il2, dqr_x, dqr_y;
-    *e += wa * A * res * res;
+    ust_real iA, il, wr, cp, cq, cr, S, M, gsx, gsy, hs, il2, dqr_x, dqr_y;
+    if (l > 0) {
+        ust_real inv = UST_R(1.0) / (A * l);
+        iA = l * inv;
+        il = A * inv;
+    } else {
+        iA = UST_R(1.0) / A;
+        il = 0;
+    }
+    wr = 2 * wa * d * iA;
+    *e += wa * d * d * iA;
     if (g != NULL) {
         g[0] += wr * glx;
         g[1] += wr * gly;
@@ -294,30 +361,30 @@ static int tri_vertex(ust_real px, ust_real py, ust_vec2 q, ust_vec2 r, const fa
     if (!(l > 0)) {
         return 1;
     }
-    cp = (b2 + c2 - a2) * i4A;
-    cq = (a2 + c2 - b2) * i4A;
-    cr = (a2 + b2 - c2) * i4A;
+    cp = b2 + c2 - a2;
+    cq = a2 + c2 - b2;
+    cr = a2 + b2 - c2;
     dqr_x = q.x - r.x;
     dqr_y = q.y - r.y;
     S = UST_R(0.5) *
         (cp * (dqr_x * dqr_x + dqr_y * dqr_y) + cq * (rx * rx + ry * ry) +
          cr * (qx * qx + qy * qy));
-    il = UST_R(1.0) / l;
-    *e += A * (S * il - 2);
+    M = UST_R(0.25) * S * il;
+    *e += M - 2 * A;
     if (g == NULL) {
         return 0;
     }
     gsx = -(cq * rx + cr * qx);
     gsy = -(cq * ry + cr * qy);
-    il2 = il * il;
-    g[0] += A * (gsx * il - S * glx * il2);
-    g[1] += A * (gsy * il - S * gly * il2);
+    g[0] += UST_R(0.25) * il * gsx - M * il * glx;
+    g[1] += UST_R(0.25) * il * gsy - M * il * gly;
     if (h != NULL) {
-        ust_real s2 = 2 * S * il2 * il;
-        hs = cq + cr;
-        h[0] += A * (hs * il - 2 * gsx * glx * il2 + s2 * glx * glx);
-        h[1] += A * (-(gsx * gly + glx * gsy) * il2 + s2 * glx * gly);
-        h[2] += A * (hs * il - 2 * gsy * gly * il2 + s2 * gly * gly);
+        ust_real m2 = 2 * M * il * il, q4 = UST_R(0.25) * il * il;
+        hs = UST_R(0.25) * il * (cq + cr);
+        il2 = 2 * q4;
+        h[0] += hs - il2 * gsx * glx + m2 * glx * glx;
+        h[1] += -q4 * (gsx * gly + glx * gsy) + m2 * glx * gly;
+        h[2] += hs - il2 * gsy * gly + m2 * gly * gly;
     }
     return 0;
 }
@@ -334,9 +401,9 @@ static int fan_interior(const lvl *L, size_t v, fantri *t)
 #define FT(Q, Rr, a_, b_, c_, A_)                                                          \
     t[k].q = (Q);                                                                          \
     t[k].r = (Rr);                                                                         \
-    t[k].a = RF(R[a_]);                                                                    \
-    t[k].b = RF(R[b_]);                                                                    \
-    t[k].c = RF(R[c_]);                                                                    \
+    t[k].a2 = RF(R[a_]);                                                                   \
+    t[k].b2 = RF(R[b_]);                                                                   \
+    t[k].c2 = RF(R[c_]);                                                                   \
     t[k].A = RF(R[A_]);                                                                    \
     k += t[k].A > 0
     FT(v + n, v + n + 1, (v + n) * NREF + R_LJ, v * NREF + R_LD, v * NREF + R_LI, v * NREF + R_ALO);
@@ -421,7 +488,7 @@ static bool step_safe(const rctx *c, const lvl *L, size_t r, const size_t *cp, s
 
 /* One Newton step for representative r: taken at once when step_safe(), else backtracked
  * until the local energy (fewest flipped triangles first) does not increase. */
-static void relax_vertex(rctx *c, lvl *L, size_t r)
+static bool relax_vertex(rctx *c, lvl *L, size_t r)
 {
     size_t ncp, k, f0, f1;
     ust_real e0, e1, g[2] = {0, 0}, h[3] = {0, 0, 0}, det, dx, dy, t = 1, px, py, tr;
@@ -432,13 +499,13 @@ static void relax_vertex(rctx *c, lvl *L, size_t r)
     f0 = local_energy(c, L, r, c->cp, ncp, px, py, &e0, g, h);
     tr = h[0] + h[2];
     if (!(tr > 0)) {
-        return;
+        return false;
     }
     h[0] += tr * UST_R(1e-7);
     h[2] += tr * UST_R(1e-7);
     det = h[0] * h[2] - h[1] * h[1];
     if (!(det > 0)) {
-        return;
+        return false;
     }
     dx = -(h[2] * g[0] - h[1] * g[1]) / det;
     dy = -(h[0] * g[1] - h[1] * g[0]) / det;
@@ -453,13 +520,14 @@ static void relax_vertex(rctx *c, lvl *L, size_t r)
             t *= UST_R(0.5);
         }
         if (tries == LINE_TRIES) {
-            return;
+            return false;
         }
     }
     for (k = 0; k < ncp; k++) {
         L->p[c->cp[k]].x = px + t * dx;
         L->p[c->cp[k]].y = py + t * dy;
     }
+    return true;
 }
 
 /* The largest |blank / part area - 1| over the fan of representative r (for polishing:
@@ -485,23 +553,100 @@ static ust_real fan_area_error(const rctx *c, const lvl *L, size_t r, size_t ncp
 
 /* A Gauss-Seidel sweep over every representative, forward or backward; with skip > 0 a
  * vertex whose fan's area errors are all below skip is not relaxed. */
-static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip)
+/* True if a triangle of interior vertex v's fan (1 <= i <= m-2, 1 <= j <= n-2, no welded
+ * copy) is off its part area by `skip` of it or more: fan_area_error() >= skip, without
+ * its divisions. */
+static bool fan_off_interior(const lvl *L, size_t v, ust_real skip)
 {
-    size_t N = (size_t)L->m * L->n, k;
-    for (k = 0; k < N; k++) {
-        size_t v = backward ? N - 1 - k : k;
-        if (c->w == 0 || rep_of(c, L, v) == v) {
-            if (skip > 0 && fan_area_error(c, L, v, copies(c, L, v, c->cp)) < skip) {
+    size_t n = L->n, w = v - n - 1;
+    const float *R = L->ref;
+    const ust_vec2 *p = L->p;
+    ust_vec2 P = p[v];
+    ust_real A;
+#define OFF(Q, Rr, IDX)                                                                     \
+    A = RF(R[IDX]);                                                                         \
+    if (A > 0 && !(usti_fabs(sarea(P, p[Q], p[Rr]) - A) < skip * A)) {                     \
+        return true;                                                                        \
+    }
+    OFF(v + n, v + n + 1, v * NREF + R_ALO)
+    OFF(v + n + 1, v + 1, v * NREF + R_AUP)
+    OFF(v + 1, v - n, (v - n) * NREF + R_ALO)
+    OFF(w, v - 1, w * NREF + R_ALO)
+    OFF(v - n, w, w * NREF + R_AUP)
+    OFF(v - 1, v + n, (v - 1) * NREF + R_AUP)
+#undef OFF
+    return false;
+}
+
+/* A Gauss-Seidel sweep over every representative, forward or backward. With skip > 0 (a
+ * polishing sweep) a vertex whose fan's area errors are all below skip is not relaxed, and
+ * `mv` (one byte per vertex, or NULL) marks the vertices moved in the previous sweep (bit
+ * 0) and in this one (bit 1): an interior vertex none of whose fan moved since it was last
+ * looked at is in the state it was then, and is passed over (the result is the same). */
+static void sweep_skip(rctx *c, lvl *L, int backward, ust_real skip, unsigned char *mv)
+{
+    uint32_t m = L->m, n = L->n, i, j, k, q;
+    size_t N = (size_t)m * n, v;
+    for (k = 0; k < m; k++) {
+        i = backward ? m - 1 - k : k;
+        for (q = 0; q < n; q++) {
+            j = backward ? n - 1 - q : q;
+            v = (size_t)i * n + j;
+            if (c->w != 0 && rep_of(c, L, v) != v) {
                 continue;
             }
-            relax_vertex(c, L, v);
+            if (skip > 0) {
+                bool inner = i > 0 && j > 0 && i + 1 < m && j + 1 < n;
+                if (inner && (c->w == 0 || copies(c, L, v, c->cp) == 1)) {
+                    if (mv != NULL && (mv[v] | mv[v + n] | mv[v + n + 1] | mv[v + 1] |
+                                       mv[v - n] | mv[v - n - 1] | mv[v - 1]) == 0) {
+                        continue;
+                    }
+                    if (!fan_off_interior(L, v, skip)) {
+                        continue;
+                    }
+                } else if (fan_area_error(c, L, v, copies(c, L, v, c->cp)) < skip) {
+                    continue;
+                }
+            }
+            if (relax_vertex(c, L, v) && mv != NULL) {
+                size_t t, ncp = copies(c, L, v, c->cp);
+                for (t = 0; t < ncp; t++) {
+                    mv[c->cp[t]] |= 2;
+                }
+            }
+        }
+    }
+    if (mv != NULL) {
+        for (v = 0; v < N; v++) {
+            mv[v] = (unsigned char)(mv[v] >> 1);
         }
     }
 }
 
+/* o->sweeps polishing sweeps (stage 4) on level l, alternating in direction. */
+static ust_status polish(rctx *c, int l, int sweeps, ust_arena *scratch, ust_diag *diag)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    lvl *L = &c->L[l];
+    size_t N = (size_t)L->m * L->n;
+    unsigned char *mv = UST_NEW(scratch, unsigned char, N);
+    int k;
+    if (mv == NULL) {
+        return ust_arena_oom(scratch, diag, "develop: polishing");
+    }
+    memset(mv, 1, N);
+    c->wa = W_AREA_POLISH;
+    for (k = 0; k < sweeps; k++) {
+        sweep_skip(c, L, k & 1, POLISH_SKIP, mv);
+    }
+    ust_arena_restore(scratch, mk);
+    return UST_OK;
+}
+
 static void sweep(rctx *c, lvl *L, int backward)
 {
-    sweep_skip(c, L, backward, 0);
+    sweep_skip(c, L, backward, 0, NULL);
 }
 
 /* Total energy of a level (its tau term included); returns the flipped triangles. */
@@ -516,15 +661,15 @@ static size_t total_energy(const rctx *c, const lvl *L, ust_real *E)
             fantri t[2];
             t[0].q = v + n;
             t[0].r = v + n + 1;
-            t[0].a = REF(L, v + n, R_LJ);
-            t[0].b = REF(L, v, R_LD);
-            t[0].c = REF(L, v, R_LI);
+            t[0].a2 = REF(L, v + n, R_LJ);
+            t[0].b2 = REF(L, v, R_LD);
+            t[0].c2 = REF(L, v, R_LI);
             t[0].A = REF(L, v, R_ALO);
             t[1].q = v + n + 1;
             t[1].r = v + 1;
-            t[1].a = REF(L, v + 1, R_LI);
-            t[1].b = REF(L, v, R_LJ);
-            t[1].c = REF(L, v, R_LD);
+            t[1].a2 = REF(L, v + 1, R_LI);
+            t[1].b2 = REF(L, v, R_LJ);
+            t[1].c2 = REF(L, v, R_LD);
             t[1].A = REF(L, v, R_AUP);
             if (t[0].A > 0) {
                 flips += (size_t)tri_vertex(L->p[v].x, L->p[v].y, L->p[t[0].q], L->p[t[0].r],
@@ -556,6 +701,15 @@ static bool better(size_t f1, ust_real e1, size_t f0, ust_real e0)
 
 /* ---- Interpolation between levels ------------------------------------------------------ */
 
+/* The fraction a / (a + b) of a path of two edges whose squared lengths are a2, b2. */
+static ust_real split(ust_real a2, ust_real b2)
+{
+    if (!(a2 > 0)) {
+        return 0;
+    }
+    return UST_R(1.0) / (1 + usti_sqrt(b2 / a2));
+}
+
 /* The coarse parents of finer-level vertex v (indices on level C) and their weights. */
 static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t par[3],
                    ust_real wt[3])
@@ -569,7 +723,7 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
         return 1;
     }
     if (I >= 0) {
-        ust_real a = REF(F, v - 1, R_LJ), b = REF(F, v, R_LJ), f = a + b > 0 ? a / (a + b) : 0;
+        ust_real f = split(REF(F, v - 1, R_LJ), REF(F, v, R_LJ));
         uint32_t Jl = (uint32_t)(-J - 1);
         par[0] = rep_of(c, C, (size_t)I * nc + Jl);
         par[1] = rep_of(c, C, (size_t)I * nc + Jl + 1);
@@ -578,7 +732,7 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
         return 2;
     }
     if (J >= 0) {
-        ust_real a = REF(F, v - n, R_LI), b = REF(F, v, R_LI), f = a + b > 0 ? a / (a + b) : 0;
+        ust_real f = split(REF(F, v - n, R_LI), REF(F, v, R_LI));
         uint32_t Il = (uint32_t)(-I - 1);
         par[0] = rep_of(c, C, (size_t)Il * nc + (uint32_t)J);
         par[1] = rep_of(c, C, (size_t)(Il + 1) * nc + (uint32_t)J);
@@ -587,41 +741,118 @@ static int parents(const rctx *c, const lvl *F, const lvl *C, size_t v, size_t p
         return 2;
     }
     {
+        /* a cell's centre: the middle of the diagonal its two triangles share */
         uint32_t Il = (uint32_t)(-I - 1), Jl = (uint32_t)(-J - 1);
         size_t cell = (size_t)Il * nc + Jl;
-        const float *w = &C->cw[cell * 3];
-        wt[0] = RF(w[0]);
-        wt[1] = RF(w[1]);
-        wt[2] = 1 - wt[0] - wt[1];
         par[0] = rep_of(c, C, cell);
-        if (w[2] == 0) {
-            par[1] = rep_of(c, C, cell + nc);
-            par[2] = rep_of(c, C, cell + nc + 1);
-        } else {
-            par[1] = rep_of(c, C, cell + nc + 1);
-            par[2] = rep_of(c, C, cell + 1);
-        }
-        return 3;
+        par[1] = rep_of(c, C, cell + nc + 1);
+        wt[0] = wt[1] = UST_R(0.5);
+        return 2;
     }
 }
 
-/* Finer positions interpolated from the coarse ones (full multigrid start). */
-static void prolong_positions(const rctx *c, const lvl *C, lvl *F)
+static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                      ust_vec2 P[3][3]);
+static ust_real sarea(ust_vec2 a, ust_vec2 b, ust_vec2 c);
+
+/* Finer positions from the coarse ones by the local developments of the coarse cells:
+ * every finer vertex inside a coarse cell is placed by the affine map of the coarse
+ * triangle it lies in (in the development of the cell's finer block), which carries that
+ * triangle's development onto its blank; a vertex on a coarse edge gets the mean of its
+ * cells' placements. Exact for a developable part with an isometric coarse blank. `wsum`
+ * is N floats of temporary storage. */
+static void prolong_dev(const rctx *c, const lvl *C, lvl *F, float *wsum)
 {
-    size_t N = (size_t)F->m * F->n, v, par[3];
-    ust_real wt[3];
+    size_t N = (size_t)F->m * F->n, v;
+    uint32_t I, J;
     for (v = 0; v < N; v++) {
-        int np, k;
-        ust_vec2 p = {0, 0};
-        if (c->w != 0 && rep_of(c, F, v) != v) {
-            continue;
+        F->p[v].x = F->p[v].y = 0;
+        wsum[v] = 0;
+    }
+    for (I = 0; I + 1 < C->m; I++) {
+        for (J = 0; J + 1 < C->n; J++) {
+            uint32_t i0 = C->ri[I], j0 = C->rj[J], bi = C->ri[I + 1] - i0, bj = C->rj[J + 1] - j0;
+            uint32_t a, b;
+            size_t V = (size_t)I * C->n + J;
+            ust_vec2 P[3][3], X[4], D[4];
+            ust_real A0, A1;
+            block_dev(F, i0, j0, bi, bj, P);
+            X[0] = C->p[rep_of(c, C, V)];
+            X[1] = C->p[rep_of(c, C, V + C->n)];
+            X[2] = C->p[rep_of(c, C, V + C->n + 1)];
+            X[3] = C->p[rep_of(c, C, V + 1)];
+            D[0] = P[0][0];
+            D[1] = P[bi][0];
+            D[2] = P[bi][bj];
+            D[3] = P[0][bj];
+            A0 = sarea(D[0], D[1], D[2]);
+            A1 = sarea(D[0], D[2], D[3]);
+            if (!(A0 > 0) && !(A1 > 0)) {
+                continue;
+            }
+            A0 = A0 > 0 ? UST_R(1.0) / A0 : 0;
+            A1 = A1 > 0 ? UST_R(1.0) / A1 : 0;
+            for (a = 0; a <= bi; a++) {
+                for (b = 0; b <= bj; b++) {
+                    size_t fv;
+                    ust_real w0, w1, w2, u0, u1, u2;
+                    ust_vec2 q;
+                    if ((a == 0 || a == bi) && (b == 0 || b == bj)) {
+                        continue;
+                    }
+                    fv = (size_t)(i0 + a) * F->n + j0 + b;
+                    if (c->w != 0) {
+                        fv = rep_of(c, F, fv);
+                    }
+                    q = P[a][b];
+                    /* barycentric in both triangles; the one the point is most inside */
+                    w0 = w1 = w2 = u0 = u1 = u2 = -1;
+                    if (A0 > 0) {
+                        w0 = sarea(q, D[1], D[2]) * A0;
+                        w1 = sarea(D[0], q, D[2]) * A0;
+                        w2 = 1 - w0 - w1;
+                    }
+                    if (A1 > 0) {
+                        u0 = sarea(q, D[2], D[3]) * A1;
+                        u1 = sarea(D[0], q, D[3]) * A1;
+                        u2 = 1 - u0 - u1;
+                    }
+                    if (usti_min(w0, usti_min(w1, w2)) >= usti_min(u0, usti_min(u1, u2))) {
+                        F->p[fv].x += w0 * X[0].x + w1 * X[1].x + w2 * X[2].x;
+                        F->p[fv].y += w0 * X[0].y + w1 * X[1].y + w2 * X[2].y;
+                    } else {
+                        F->p[fv].x += u0 * X[0].x + u1 * X[2].x + u2 * X[3].x;
+                        F->p[fv].y += u0 * X[0].y + u1 * X[2].y + u2 * X[3].y;
+                    }
+                    wsum[fv] += 1;
+                }
+            }
         }
-        np = parents(c, F, C, v, par, wt);
-        for (k = 0; k < np; k++) {
-            p.x += wt[k] * C->p[par[k]].x;
-            p.y += wt[k] * C->p[par[k]].y;
+    }
+    for (I = 0, v = 0; I < F->m; I++) {
+        for (J = 0; J < F->n; J++, v++) {
+            if (c->w != 0 && rep_of(c, F, v) != v) {
+                continue;
+            }
+            if (C->fr[I] >= 0 && C->fc[J] >= 0) {
+                F->p[v] = C->p[rep_of(c, C, (size_t)C->fr[I] * C->n + (uint32_t)C->fc[J])];
+            } else if (wsum[v] == 1) {
+                continue;
+            } else if (wsum[v] > 0) {
+                F->p[v].x /= RF(wsum[v]);
+                F->p[v].y /= RF(wsum[v]);
+            } else {
+                size_t par[3];
+                ust_real wt[3];
+                int np = parents(c, F, C, v, par, wt), k;
+                ust_vec2 p = {0, 0};
+                for (k = 0; k < np; k++) {
+                    p.x += wt[k] * C->p[par[k]].x;
+                    p.y += wt[k] * C->p[par[k]].y;
+                }
+                F->p[v] = p;
+            }
         }
-        F->p[v] = p;
     }
     sync_copies(c, F);
 }
@@ -640,32 +871,41 @@ static void inject(const rctx *c, const lvl *F, lvl *C)
 
 /* ---- Coarse reference data: local developments of finer blocks ------------------------- */
 
-/* Places r at distances a from p and b from q, to the left of p -> q. */
-static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a, ust_real b)
+/* Places *r at distances a from p and b from q (given squared: a2, b2), to the left of
+ * p -> q, and returns true;
+ * lengths that do not make a triangle (rounding) give the nearest point of the circle of
+ * radius a about p on the line pq, never a non-finite one. Returns false, *r untouched, if
+ * the base |pq| is below 1e-10 of the other sides (a welded edge at a pole): then it fixes
+ * no direction. One division and one square root. */
+static bool unfold_ok(ust_vec2 p, ust_vec2 q, ust_real a2, ust_real b2, ust_vec2 *r)
 {
-    ust_real ex = q.x - p.x, ey = q.y - p.y, e = usti_sqrt(ex * ex + ey * ey), x, h;
+    ust_real ex = q.x - p.x, ey = q.y - p.y, E = ex * ex + ey * ey, iE, s, t;
+    if (!(E > UNFOLD_DEGEN * (a2 + b2))) {
+        return false;
+    }
+    iE = UST_R(1.0) / E;
+    s = UST_R(0.5) * (a2 - b2 + E) * iE; /* along pq, in units of |pq| */
+    t = a2 * iE - s * s;                  /* across, squared */
+    if (t > 0) {
+        t = usti_sqrt(t);
+    } else {
+        t = usti_sqrt(a2 * iE);
+        s = s < 0 ? -t : t;
+        t = 0;
+    }
+    r->x = p.x + s * ex - t * ey;
+    r->y = p.y + s * ey + t * ex;
+    return true;
+}
+
+/* unfold_ok(), with a degenerate base taken along +x from p. */
+static ust_vec2 unfold(ust_vec2 p, ust_vec2 q, ust_real a2, ust_real b2)
+{
     ust_vec2 r = p;
-    if (!(e > 0)) {
-        r.x += a;
-        return r;
+    if (!unfold_ok(p, q, a2, b2, &r)) {
+        r = p;
+        r.x += usti_sqrt(a2);
     }
-    x = (a * a - b * b + e * e) / (2 * e);
-    /* Lengths that violate the triangle inequality (rounding, or a base edge that is
-     * nearly a point, such as two copies of a pole: then x is huge) would put r far away,
-     * and through the coarse levels' reference data that once made the dome's energy NaN.
-     * The nearest valid triangle is the flat one with r on the line through p and q,
-     * still at distance a from p. */
-    if (x > a) {
-        x = a;
-    } else if (x < -a) {
-        x = -a;
-    }
-    h = a * a - x * x;
-    h = h > 0 ? usti_sqrt(h) : 0;
-    ex /= e;
-    ey /= e;
-    r.x = p.x + ex * x - ey * h;
-    r.y = p.y + ey * x + ex * h;
     return r;
 }
 
@@ -700,8 +940,8 @@ static ust_real clip_right(ust_vec2 p0, ust_vec2 p1, ust_vec2 p2, ust_vec2 d)
     return usti_fabs(area);
 }
 
-/* Reference length of the finer edge between adjacent vertices u and v. */
-static ust_real edge_len(const lvl *F, size_t u, size_t v)
+/* Squared reference length of the finer edge between adjacent vertices u and v. */
+static ust_real edge_len2(const lvl *F, size_t u, size_t v)
 {
     size_t n = F->n;
     if (u > v) {
@@ -721,21 +961,24 @@ static ust_real edge_len(const lvl *F, size_t u, size_t v)
 /* Develops the bi x bj block of finer cells at (i0, j0) (bi, bj in {1, 2}) into the plane
  * and returns the coarse cell's diagonal, the reference areas of its two triangles (finer
  * areas split by the diagonal in the development) and the centre vertex's weights. */
-static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
-                  ust_real *diag, ust_real *alo, ust_real *aup, float cw[3])
+static void block_dev_any(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                          ust_vec2 P[3][3])
 {
-    ust_vec2 P[3][3];
     bool placed[3][3];
     uint32_t a, b, pass;
-    size_t n = F->n;
-    ust_real lo = 0, up = 0;
-    ust_vec2 d;
+    size_t n = F->n, v0 = (size_t)i0 * n + j0;
     memset(placed, 0, sizeof placed);
-    memset(P, 0, sizeof P);
+    memset(P, 0, 9 * sizeof(ust_vec2));
     placed[0][0] = true;
-    P[1][0].x = REF(F, (size_t)i0 * n + j0, R_LI);
-    placed[1][0] = true;
-    for (pass = 0; pass < 3; pass++) {
+    /* the first edge of the block that is not a welded (zero-length) one */
+    if (REF(F, v0, R_LI) > 0 || !(REF(F, v0, R_LJ) > 0)) {
+        P[1][0].x = usti_sqrt(REF(F, v0, R_LI));
+        placed[1][0] = true;
+    } else {
+        P[0][1].x = usti_sqrt(REF(F, v0, R_LJ));
+        placed[0][1] = true;
+    }
+    for (pass = 0; pass < 4; pass++) {
         for (a = 0; a < bi; a++) {
             for (b = 0; b < bj; b++) {
                 uint32_t T[2][3][2];
@@ -748,19 +991,74 @@ static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t 
                     for (k = 0; k < 3; k++) {
                         const uint32_t *p = T[t][k], *q = T[t][(k + 1) % 3];
                         const uint32_t *r = T[t][(k + 2) % 3];
-                        if (placed[p[0]][p[1]] && placed[q[0]][q[1]] && !placed[r[0]][r[1]]) {
-                            size_t vp = (size_t)(i0 + p[0]) * n + j0 + p[1];
-                            size_t vq = (size_t)(i0 + q[0]) * n + j0 + q[1];
-                            size_t vr = (size_t)(i0 + r[0]) * n + j0 + r[1];
-                            P[r[0]][r[1]] = unfold(P[p[0]][p[1]], P[q[0]][q[1]],
-                                                   edge_len(F, vp, vr), edge_len(F, vq, vr));
-                            placed[r[0]][r[1]] = true;
+                        ust_vec2 pp = P[p[0]][p[1]], pq = P[q[0]][q[1]];
+                        size_t vp, vq, vr;
+                        ust_real lp, lq;
+                        if (!placed[p[0]][p[1]] || !placed[q[0]][q[1]] || placed[r[0]][r[1]]) {
+                            continue;
                         }
+                        vp = (size_t)(i0 + p[0]) * n + j0 + p[1];
+                        vq = (size_t)(i0 + q[0]) * n + j0 + q[1];
+                        vr = (size_t)(i0 + r[0]) * n + j0 + r[1];
+                        lp = edge_len2(F, vp, vr);
+                        lq = edge_len2(F, vq, vr);
+                        /* a welded base (two corners at one point) fixes no direction */
+                        if (!((pq.x - pp.x) * (pq.x - pp.x) + (pq.y - pp.y) * (pq.y - pp.y) >
+                              UNFOLD_DEGEN * (lp + lq))) {
+                            continue;
+                        }
+                        P[r[0]][r[1]] = unfold(pp, pq, lp, lq);
+                        placed[r[0]][r[1]] = true;
                     }
                 }
             }
         }
     }
+}
+
+/* The development of the bi x bj block of finer cells at (i0, j0) (bi, bj in {1, 2}): its
+ * (bi + 1) x (bj + 1) points, (0, 0) at the origin and (1, 0) on +x, every other one
+ * unfolded from two placed ones in a fixed order (that of block_dev_any, which handles
+ * welded edges). */
+static void block_dev(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                      ust_vec2 P[3][3])
+{
+    const float *R = F->ref;
+    size_t n = F->n, v = (size_t)i0 * n + j0;
+    bool ok;
+#define BL(di, dj, k) RF(R[(v + (size_t)(di) * n + (dj)) * NREF + (k)])
+    P[0][0].x = P[0][0].y = 0;
+    P[1][0].x = usti_sqrt(BL(0, 0, R_LI));
+    P[1][0].y = 0;
+    ok = P[1][0].x > 0;
+    ok = ok && unfold_ok(P[0][0], P[1][0], BL(0, 0, R_LD), BL(1, 0, R_LJ), &P[1][1]);
+    ok = ok && unfold_ok(P[0][0], P[1][1], BL(0, 0, R_LJ), BL(0, 1, R_LI), &P[0][1]);
+    if (bj == 2) {
+        ok = ok && unfold_ok(P[0][1], P[1][1], BL(0, 1, R_LD), BL(1, 1, R_LJ), &P[1][2]);
+        ok = ok && unfold_ok(P[0][1], P[1][2], BL(0, 1, R_LJ), BL(0, 2, R_LI), &P[0][2]);
+    }
+    if (bi == 2) {
+        ok = ok && unfold_ok(P[1][1], P[1][0], BL(1, 1, R_LI), BL(1, 0, R_LD), &P[2][1]);
+        if (bj == 2) {
+            ok = ok && unfold_ok(P[1][1], P[2][1], BL(1, 1, R_LD), BL(2, 1, R_LJ), &P[2][2]);
+        }
+        ok = ok && unfold_ok(P[2][1], P[1][0], BL(2, 0, R_LJ), BL(1, 0, R_LI), &P[2][0]);
+    }
+#undef BL
+    if (!ok) {
+        block_dev_any(F, i0, j0, bi, bj, P);
+    }
+}
+
+static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t bj,
+                  ust_real *diag, ust_real *alo, ust_real *aup)
+{
+    ust_vec2 P[3][3];
+    uint32_t a, b;
+    size_t n = F->n;
+    ust_real lo = 0, up = 0;
+    ust_vec2 d;
+    block_dev(F, i0, j0, bi, bj, P);
     d = P[bi][bj];
     *diag = usti_sqrt(d.x * d.x + d.y * d.y);
     for (a = 0; a < bi; a++) {
@@ -776,88 +1074,30 @@ static void block(const lvl *F, uint32_t i0, uint32_t j0, uint32_t bi, uint32_t 
     }
     *alo = lo;
     *aup = up;
-    cw[0] = -1;
-    cw[1] = 0;
-    cw[2] = 0;
-    if (bi == 2 && bj == 2) {
-        ust_vec2 pa = P[0][0], pb = P[2][0], pc = P[2][2], pd = P[0][2], p = P[1][1];
-        ust_real A;
-        if (sarea(pa, pc, p) <= 0) {
-            A = sarea(pa, pb, pc);
-            if (A > 0) {
-                cw[0] = (float)(sarea(p, pb, pc) / A);
-                cw[1] = (float)(sarea(pa, p, pc) / A);
-            } else {
-                cw[0] = (float)UST_R(0.5), cw[1] = 0;
-            }
-            cw[2] = 0;
-        } else {
-            A = sarea(pa, pc, pd);
-            if (A > 0) {
-                cw[0] = (float)(sarea(p, pc, pd) / A);
-                cw[1] = (float)(sarea(pa, p, pd) / A);
-            } else {
-                cw[0] = (float)UST_R(0.5), cw[1] = 0;
-            }
-            cw[2] = 1;
-        }
-    }
-}
-
-/* The chord from ring neighbour ka to ring neighbour kb of finer vertex v in the
- * development of its fan on each side (0 if neither side exists), averaged over sides. */
-static ust_real chord(const lvl *F, size_t v, int ka, int kb)
-{
-    static const int next[8] = {1, 2, 4, -1, 5, 6, 0, -1};
-    uint32_t m = F->m, n = F->n, i = (uint32_t)(v / n), j = (uint32_t)(v % n);
-    ust_real sum = 0;
-    int sides = 0, side;
-    for (side = 0; side < 2; side++) {
-        int k = side == 0 ? ka : kb, kend = side == 0 ? kb : ka;
-        ust_vec2 pv = {0, 0}, pk, first;
-        bool ok = true;
-        int di, dj;
-        size_t uk;
-        ust_grid_ring_offset(k, &di, &dj);
-        if ((int)i + di < 0 || (int)j + dj < 0 || (int)i + di >= (int)m || (int)j + dj >= (int)n) {
-            continue;
-        }
-        uk = (size_t)((int)i + di) * n + (size_t)((int)j + dj);
-        pk.x = edge_len(F, v, uk);
-        pk.y = 0;
-        first = pk;
-        while (k != kend) {
-            int k2 = next[k], di2, dj2;
-            size_t u2;
-            ust_grid_ring_offset(k2, &di2, &dj2);
-            if ((int)i + di2 < 0 || (int)j + dj2 < 0 || (int)i + di2 >= (int)m ||
-                (int)j + dj2 >= (int)n) {
-                ok = false;
-                break;
-            }
-            u2 = (size_t)((int)i + di2) * n + (size_t)((int)j + dj2);
-            /* triangle (v, uk, u2) is counter-clockwise: u2 left of v -> uk */
-            pk = unfold(pv, pk, edge_len(F, v, u2), edge_len(F, uk, u2));
-            uk = u2;
-            k = k2;
-        }
-        if (ok) {
-            ust_real dx = pk.x - first.x, dy = pk.y - first.y;
-            sum += usti_sqrt(dx * dx + dy * dy);
-            sides++;
-        }
-    }
-    return sides > 0 ? sum / (ust_real)sides : 0;
 }
 
 /* The coarse index set of a side of nf vertices: every other one, the single odd cell (if
  * the cell count is odd) in the middle. Returns the coarse count. */
+static uint32_t coarse_count(uint32_t nf)
+{
+    uint32_t nc = nf / 2 + 1;
+    return nc < COARSE_SIDE ? COARSE_SIDE : nc;
+}
+
 static uint32_t coarse_side(uint32_t nf, uint32_t *idx)
 {
-    uint32_t c = nf - 1, C = (c + 1) / 2, k, odd = c & 1u, mid = C / 2;
+    uint32_t c = nf - 1, C = coarse_count(nf) - 1, k, odd = c & 1u, mid = C / 2;
     idx[0] = 0;
-    for (k = 0; k < C; k++) {
-        idx[k + 1] = idx[k] + ((odd != 0 && k == mid) ? 1u : 2u);
+    if (2 * C == c || 2 * C == c + 1) {
+        for (k = 0; k < C; k++) {
+            idx[k + 1] = idx[k] + ((odd != 0 && k == mid) ? 1u : 2u);
+        }
+    } else {
+        /* the last coarsening, to COARSE_SIDE: c - C double cells spread evenly */
+        uint32_t D = c - C;
+        for (k = 0; k < C; k++) {
+            idx[k + 1] = idx[k] + 1u + ((k + 1) * D / C - k * D / C);
+        }
     }
     return C + 1;
 }
@@ -877,8 +1117,8 @@ static void make_plan(uint32_t m, uint32_t n, plan *pl)
     pl->nl = 1;
     while (pl->nl < LEVELS_MAX) {
         uint32_t pm = pl->m[pl->nl - 1], pn = pl->n[pl->nl - 1];
-        uint32_t cm = pm > COARSE_SIDE ? (pm - 1 + 1) / 2 + 1 : pm;
-        uint32_t cn = pn > COARSE_SIDE ? (pn - 1 + 1) / 2 + 1 : pn;
+        uint32_t cm = pm > COARSE_SIDE ? coarse_count(pm) : pm;
+        uint32_t cn = pn > COARSE_SIDE ? coarse_count(pn) : pn;
         if (cm == pm && cn == pn) {
             break;
         }
@@ -898,7 +1138,29 @@ static size_t level_bytes(const plan *pl, int l)
                   ust_arena_cost(pl->n[l] * sizeof(uint32_t)));
         s += ust_arena_cost(pl->m[l - 1] * sizeof(int32_t));
         s += ust_arena_cost(pl->n[l - 1] * sizeof(int32_t));
-        s += ust_arena_cost(N * 3 * sizeof(float));
+    }
+    return s;
+}
+
+/* The base level: the coarsest whose sides are both at least BASE_SIDE (level 0 if the grid
+ * is smaller). The full method runs there; each finer level is then interpolated from the
+ * one below and only polished. */
+static int base_of(const plan *pl)
+{
+    int K = 0;
+    while (K + 1 < pl->nl && pl->m[K + 1] >= BASE_SIDE && pl->n[K + 1] >= BASE_SIDE) {
+        K++;
+    }
+    return K;
+}
+
+/* Bytes of the stage 3 temporaries with level b as the base. */
+static size_t poisson_bytes(const plan *pl, int b)
+{
+    size_t s = ust_arena_cost((size_t)pl->m[b] * pl->n[b] * sizeof(ust_real));
+    int l;
+    for (l = b + 1; l < pl->nl; l++) {
+        s += 2 * ust_arena_cost((size_t)pl->m[l] * pl->n[l] * sizeof(float));
     }
     return s;
 }
@@ -906,37 +1168,141 @@ static size_t level_bytes(const plan *pl, int l)
 size_t usti_develop_robust_scratch_size(uint32_t m, uint32_t n)
 {
     plan pl;
-    size_t lev = 0, fas = 0, poi = 0, N0, head, body, st;
-    int l;
+    size_t lev = 0, rows, keep[LEVELS_MAX], fas = 0, ph, head, body, st, x;
+    int l, K;
     if (m < 2 || n < 2) {
         return 0;
     }
     make_plan(m, n, &pl);
-    N0 = (size_t)m * n;
+    K = base_of(&pl);
     head = ust_arena_cost(sizeof(rctx));
-    st = usti_develop_find_starts_scratch_size(m, n) + ust_arena_cost(N0);
-    lev = ust_arena_cost(((m > n ? m : n) + 2) * sizeof(size_t));
+    st = usti_develop_find_starts_scratch_size(m, n);
+    lev = ust_arena_cost(((m > n ? m : n) + 2) * sizeof(size_t)) +
+          ust_arena_cost((size_t)pl.nl * sizeof(lvl));
     for (l = 0; l < pl.nl; l++) {
         lev += level_bytes(&pl, l);
     }
+    rows = ust_arena_cost(2 * (size_t)n * sizeof(ust_vec2)) +
+           ust_arena_cost(3 * (size_t)n * sizeof(ust_vec2)) +
+           2 * ust_arena_cost((size_t)m * sizeof(ust_real));
+    /* keep[l]: the positions of levels 1 .. l */
+    keep[0] = 0;
     for (l = 1; l < pl.nl; l++) {
-        size_t N = (size_t)pl.m[l] * pl.n[l];
-        fas += ust_arena_cost(N * sizeof(ust_vec2)) + ust_arena_cost(N * 2 * sizeof(float));
+        keep[l] = keep[l - 1] + ust_arena_cost((size_t)pl.m[l] * pl.n[l] * sizeof(ust_vec2));
     }
-    poi = ust_arena_cost(2 * (size_t)n * sizeof(ust_vec2)) +
-          ust_arena_cost(3 * (size_t)n * sizeof(ust_vec2)) +
-          2 * ust_arena_cost((size_t)m * sizeof(ust_real));
-    for (l = 0; l < pl.nl; l++) {
-        size_t N = (size_t)pl.m[l] * pl.n[l];
-        poi += l == 0 ? ust_arena_cost(N * sizeof(ust_real))
-                      : 2 * ust_arena_cost(N * sizeof(float));
+    /* stage 2: the coarser levels' positions and FAS right-hand sides, an interpolation's
+     * weights on top */
+    for (l = K + 1; l < pl.nl; l++) {
+        size_t NL = (size_t)pl.m[l] * pl.n[l];
+        fas += ust_arena_cost(NL * sizeof(ust_vec2)) + ust_arena_cost(NL * 2 * sizeof(float));
     }
-    body = fas > poi ? fas : poi;
-    body = lev + (st > body ? st : body); /* the report's start search runs on the levels */
-    return head + (st > body ? st : body);
+    body = keep[K] + fas + ust_arena_cost((size_t)pl.m[K] * pl.n[K] * sizeof(float));
+    /* stage 3 on the base */
+    ph = keep[K] + poisson_bytes(&pl, K);
+    body = ph > body ? ph : body;
+    /* stage 5: each finer level's interpolation, and stage 3 on the first of them */
+    for (l = K - 1; l >= 0; l--) {
+        x = keep[l + 1] + ust_arena_cost((size_t)pl.m[l] * pl.n[l] * sizeof(float));
+        body = x > body ? x : body;
+    }
+    if (K > 0) {
+        x = keep[K - 1] + poisson_bytes(&pl, K - 1);
+        body = x > body ? x : body;
+    }
+    body = lev + rows + body;
+    return head + (st > body ? st : body); /* the start search runs before the levels */
 }
 
 /* ---- Setup ------------------------------------------------------------------------------ */
+
+/* The reference data of coarse level C from its finer level F: each coarse cell's finer
+ * block is developed (block_dev); a coarse edge's length is the mean of its developed
+ * lengths in the cells beside it (a welded edge has none), the diagonal that of its
+ * cell, and a triangle's area that of a triangle with those side lengths, so that the
+ * coarse grid is a consistent metric: developable if the part is. A triangle whose
+ * lengths make none (rounding at a pole) keeps its share of the finer areas (block). */
+static ust_real heron(ust_real a2, ust_real b2, ust_real c2);
+
+static ust_real dist2sq(ust_vec2 a, ust_vec2 b)
+{
+    return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
+}
+
+static void coarse_refs(const rctx *c, const lvl *F, lvl *C)
+{
+    uint32_t I, J, mc = C->m, nc = C->n;
+    size_t N = (size_t)mc * nc;
+    float *Rf = C->ref;
+    memset(Rf, 0, N * NREF * sizeof(float));
+    for (I = 0; I + 1 < mc; I++) {
+        for (J = 0; J + 1 < nc; J++) {
+            uint32_t i0 = C->ri[I], j0 = C->rj[J], bi = C->ri[I + 1] - i0, bj = C->rj[J + 1] - j0;
+            size_t V = (size_t)I * nc + J;
+            ust_vec2 P[3][3], d0, d1, d2, d3;
+            block_dev(F, i0, j0, bi, bj, P);
+            d0 = P[0][0];
+            d1 = P[bi][0];
+            d2 = P[bi][bj];
+            d3 = P[0][bj];
+            Rf[V * NREF + R_LD] = (float)dist2sq(d2, d0);
+            Rf[V * NREF + R_LI] += (float)dist2sq(d1, d0);
+            Rf[(V + 1) * NREF + R_LI] += (float)dist2sq(d2, d3);
+            Rf[V * NREF + R_LJ] += (float)dist2sq(d3, d0);
+            Rf[(V + nc) * NREF + R_LJ] += (float)dist2sq(d2, d1);
+        }
+    }
+    for (I = 0; I < mc; I++) {
+        for (J = 0; J < nc; J++) {
+            size_t V = (size_t)I * nc + J, r = rep_of(c, C, V);
+            float *R = &Rf[V * NREF];
+            /* interior edges were developed in two cells; welded ones have no length */
+            if (I + 1 < mc) {
+                R[R_LI] = rep_of(c, C, V + nc) == r ? 0.0f
+                          : (J > 0 && J + 1 < nc) ? (float)(RF(R[R_LI]) * UST_R(0.5)) : R[R_LI];
+            }
+            if (J + 1 < nc) {
+                R[R_LJ] = rep_of(c, C, V + 1) == r ? 0.0f
+                          : (I > 0 && I + 1 < mc) ? (float)(RF(R[R_LJ]) * UST_R(0.5)) : R[R_LJ];
+            }
+        }
+    }
+    for (I = 0; I + 1 < mc; I++) {
+        for (J = 0; J + 1 < nc; J++) {
+            size_t V = (size_t)I * nc + J;
+            size_t ra = rep_of(c, C, V), rb = rep_of(c, C, V + nc);
+            size_t rc = rep_of(c, C, V + nc + 1), rd = rep_of(c, C, V + 1);
+            bool lo_ok = !(ra == rb || rb == rc || ra == rc);
+            bool up_ok = !(ra == rc || rc == rd || ra == rd);
+            ust_real d = REF(C, V, R_LD), lo = 0, up = 0, blo, bup, dg;
+            if (lo_ok) {
+                lo = heron(REF(C, V, R_LI), REF(C, V + nc, R_LJ), d);
+            }
+            if (up_ok) {
+                up = heron(REF(C, V, R_LJ), REF(C, V + 1, R_LI), d);
+            }
+            if ((lo_ok && !(lo > 0)) || (up_ok && !(up > 0))) {
+                block(F, C->ri[I], C->rj[J], C->ri[I + 1] - C->ri[I], C->rj[J + 1] - C->rj[J],
+                      &dg, &blo, &bup);
+                if (!lo_ok) {
+                    bup += blo;
+                } else if (!up_ok) {
+                    blo += bup;
+                }
+                lo = lo_ok && !(lo > 0) ? blo : lo;
+                up = up_ok && !(up > 0) ? bup : up;
+            }
+            Rf[V * NREF + R_ALO] = (float)lo;
+            Rf[V * NREF + R_AUP] = (float)up;
+        }
+    }
+}
+
+/* Area of the triangle with squared side lengths a2, b2, c2 (0 if there is none). */
+static ust_real heron(ust_real a2, ust_real b2, ust_real c2)
+{
+    ust_real s = a2 + b2 - c2, q = 4 * a2 * b2 - s * s;
+    return q > 0 ? UST_R(0.25) * usti_sqrt(q) : 0;
+}
 
 static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_arena *scratch)
 {
@@ -945,7 +1311,11 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
     uint32_t i, j;
     make_plan(g->m, g->n, &pl);
     c->nl = pl.nl;
-    memset(c->L, 0, sizeof c->L);
+    c->L = UST_NEW(scratch, lvl, (size_t)pl.nl);
+    if (c->L == NULL) {
+        return UST_ENOMEM;
+    }
+    memset(c->L, 0, (size_t)pl.nl * sizeof(lvl));
     /* level 0 reference data from the part */
     {
         lvl *L = &c->L[0];
@@ -966,10 +1336,12 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                 ust_vec3 P = g->pos[w];
                 R[0] = R[1] = R[2] = R[3] = R[4] = 0;
                 if (i + 1 < L->m) {
-                    R[R_LI] = (float)usti_v3_len(usti_v3_sub(g->pos[w + L->n], P));
+                    ust_vec3 e = usti_v3_sub(g->pos[w + L->n], P);
+                    R[R_LI] = (float)usti_v3_dot(e, e);
                 }
                 if (j + 1 < L->n) {
-                    R[R_LJ] = (float)usti_v3_len(usti_v3_sub(g->pos[w + 1], P));
+                    ust_vec3 e = usti_v3_sub(g->pos[w + 1], P);
+                    R[R_LJ] = (float)usti_v3_dot(e, e);
                 }
                 if (i + 1 < L->m && j + 1 < L->n) {
                     ust_vec3 b = usti_v3_sub(g->pos[w + L->n], P);
@@ -977,7 +1349,7 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                     ust_vec3 d = usti_v3_sub(g->pos[w + 1], P);
                     ust_real a1 = UST_R(0.5) * usti_v3_len(usti_v3_cross(b, cc));
                     ust_real a2 = UST_R(0.5) * usti_v3_len(usti_v3_cross(cc, d));
-                    R[R_LD] = (float)usti_v3_len(cc);
+                    R[R_LD] = (float)usti_v3_dot(cc, cc);
                     R[R_ALO] = (float)a1;
                     R[R_AUP] = (float)a2;
                     mean += a1 + a2;
@@ -996,8 +1368,20 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
                 R[R_AUP] = 0;
             }
         }
-        /* a triangle with two welded corners has no area in the blank */
+        /* a triangle with two welded corners has no area in the blank, an edge between
+         * two copies of a welded vertex no length */
         if (c->w != 0) {
+            for (i = 0; i < L->m; i++) {
+                for (j = 0; j < L->n; j++) {
+                    size_t a = (size_t)i * L->n + j, ra = rep_of(c, L, a);
+                    if (i + 1 < L->m && rep_of(c, L, a + L->n) == ra) {
+                        L->ref[a * NREF + R_LI] = 0;
+                    }
+                    if (j + 1 < L->n && rep_of(c, L, a + 1) == ra) {
+                        L->ref[a * NREF + R_LJ] = 0;
+                    }
+                }
+            }
             for (i = 0; i + 1 < L->m; i++) {
                 for (j = 0; j + 1 < L->n; j++) {
                     size_t a = (size_t)i * L->n + j, ra = rep_of(c, L, a);
@@ -1020,15 +1404,14 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
         C->m = pl.m[l];
         C->n = pl.n[l];
         C->ref = UST_NEW(scratch, float, N * NREF);
-        C->ri0 = UST_NEW(scratch, uint32_t, C->m);
-        C->rj0 = UST_NEW(scratch, uint32_t, C->n);
         C->ri = UST_NEW(scratch, uint32_t, C->m);
         C->rj = UST_NEW(scratch, uint32_t, C->n);
+        C->rb = UST_NEW(scratch, uint32_t, C->m);
+        C->cb = UST_NEW(scratch, uint32_t, C->n);
         C->fr = UST_NEW(scratch, int32_t, F->m);
         C->fc = UST_NEW(scratch, int32_t, F->n);
-        C->cw = UST_NEW(scratch, float, N * 3);
-        if (C->ref == NULL || C->ri0 == NULL || C->rj0 == NULL || C->ri == NULL || C->rj == NULL ||
-            C->fr == NULL || C->fc == NULL || C->cw == NULL) {
+        if (C->ref == NULL || C->ri == NULL || C->rb == NULL || C->cb == NULL || C->rj == NULL ||
+            C->fr == NULL || C->fc == NULL) {
             return UST_ENOMEM;
         }
         if (F->m > COARSE_SIDE) {
@@ -1061,66 +1444,7 @@ static ust_status build_levels(rctx *c, const ust_grid *g, ust_vec2 *pos, ust_ar
             }
         }
         C->fc[C->rj[C->n - 1]] = (int32_t)(C->n - 1);
-        for (I = 0; I < C->m; I++) {
-            C->ri0[I] = l == 1 ? C->ri[I] : F->ri0[C->ri[I]];
-        }
-        for (J = 0; J < C->n; J++) {
-            C->rj0[J] = l == 1 ? C->rj[J] : F->rj0[C->rj[J]];
-        }
-        C->fine = &c->L[0];
-        memset(C->ref, 0, N * NREF * sizeof(float));
-        for (I = 0; I < C->m; I++) {
-            for (J = 0; J < C->n; J++) {
-                size_t V = (size_t)I * C->n + J, fv = (size_t)C->ri[I] * F->n + C->rj[J];
-                float *R = &C->ref[V * NREF];
-                C->cw[V * 3] = -1;
-                C->cw[V * 3 + 1] = 0;
-                C->cw[V * 3 + 2] = 0;
-                if (I + 1 < C->m) {
-                    R[R_LI] = (float)(C->ri[I + 1] - C->ri[I] == 2 ? chord(F, fv + F->n, 4, 0)
-                                                                   : REF(F, fv, R_LI));
-                }
-                if (J + 1 < C->n) {
-                    R[R_LJ] = (float)(C->rj[J + 1] - C->rj[J] == 2 ? chord(F, fv + 1, 6, 2)
-                                                                   : REF(F, fv, R_LJ));
-                }
-                if (I + 1 < C->m && J + 1 < C->n) {
-                    ust_real dg, lo, up;
-                    size_t ra, rb, rc, rd;
-                    block(F, C->ri[I], C->rj[J], C->ri[I + 1] - C->ri[I], C->rj[J + 1] - C->rj[J],
-                          &dg, &lo, &up, &C->cw[V * 3]);
-                    ra = rep_of(c, C, V);
-                    rb = rep_of(c, C, V + C->n);
-                    rc = rep_of(c, C, V + C->n + 1);
-                    rd = rep_of(c, C, V + 1);
-                    if (ra == rb || rb == rc || ra == rc) {
-                        up += lo;
-                        lo = 0;
-                    }
-                    if (ra == rc || rc == rd || ra == rd) {
-                        lo += up;
-                        up = 0;
-                    }
-                    R[R_LD] = (float)dg;
-                    R[R_ALO] = (float)lo;
-                    R[R_AUP] = (float)up;
-                }
-                /* two copies of one welded vertex (a pole) are one point: their edge has no
-                 * length, whatever the developments around it gave */
-                if (c->w != 0) {
-                    size_t ra = rep_of(c, C, V);
-                    if (I + 1 < C->m && rep_of(c, C, V + C->n) == ra) {
-                        R[R_LI] = 0;
-                    }
-                    if (J + 1 < C->n && rep_of(c, C, V + 1) == ra) {
-                        R[R_LJ] = 0;
-                    }
-                    if (I + 1 < C->m && J + 1 < C->n && rep_of(c, C, V + C->n + 1) == ra) {
-                        R[R_LD] = 0;
-                    }
-                }
-            }
-        }
+        coarse_refs(c, F, C);
     }
     return UST_OK;
 }
@@ -1167,7 +1491,7 @@ static void polar_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                     }
                     q = (size_t)((int)i + di) * L->n + (size_t)((int)j + dj);
                     {
-                        ust_real d = dist[u] + edge_len(L, cp[k], q);
+                        ust_real d = dist[u] + usti_sqrt(edge_len2(L, cp[k], q));
                         size_t rq = rep_of(c, L, q);
                         if (d < dist[rq]) {
                             dist[rq] = d;
@@ -1227,10 +1551,11 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                     dy = 0;
                     l2 = 1;
                 }
-                L->p[q].x = L->p[s].x + dx / l2 * t[0].c;
-                L->p[q].y = L->p[s].y + dy / l2 * t[0].c;
+                ust_real len = usti_sqrt(t[0].c2);
+                L->p[q].x = L->p[s].x + dx / l2 * len;
+                L->p[q].y = L->p[s].y + dy / l2 * len;
                 placed[q] = true;
-                dist[q] = t[0].c;
+                dist[q] = len;
                 done = 1;
             }
         }
@@ -1255,21 +1580,23 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                 for (q = 0; q < nt; q++) {
                     size_t Q = rep_of(c, L, t[q].q), R = rep_of(c, L, t[q].r);
                     ust_vec2 P;
-                    ust_real ex, ey, e, x, h, sc;
+                    ust_real ex, ey, e, x, h, sc, ta, tb;
                     if (Q == v || R == v || Q == R || !placed[Q] || !placed[R]) {
                         continue;
                     }
+                    ta = usti_sqrt(t[q].a2);
+                    tb = usti_sqrt(t[q].b2);
                     /* v is left of Q -> R: unfold the reference triangle, scaled to |QR| */
                     ex = L->p[R].x - L->p[Q].x;
                     ey = L->p[R].y - L->p[Q].y;
                     e = usti_sqrt(ex * ex + ey * ey);
-                    if (!(e > 0) || !(t[q].a > 0)) {
+                    if (!(e > 0) || !(ta > 0)) {
                         continue;
                     }
-                    x = (t[q].c * t[q].c - t[q].b * t[q].b + t[q].a * t[q].a) / (2 * t[q].a);
-                    h = t[q].c * t[q].c - x * x;
+                    x = (t[q].c2 - t[q].b2 + t[q].a2) / (2 * ta);
+                    h = t[q].c2 - x * x;
                     h = h > 0 ? usti_sqrt(h) : 0;
-                    sc = e / t[q].a;
+                    sc = e / ta;
                     ex /= e;
                     ey /= e;
                     P.x = L->p[Q].x + (ex * x - ey * h) * sc;
@@ -1277,7 +1604,7 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
                     sx += P.x;
                     sy += P.y;
                     cnt += 1;
-                    key = usti_min(key, usti_min(dist[Q] + t[q].c, dist[R] + t[q].b));
+                    key = usti_min(key, usti_min(dist[Q] + usti_sqrt(t[q].c2), dist[R] + tb));
                 }
             }
             if (cnt > 0 && key < bkey) {
@@ -1305,10 +1632,10 @@ static bool march_guess(const rctx *c, lvl *L, const ust_vec2 *proj, size_t s)
 
 /* The coarsest level (at most 7 x 7) is solved by COARSE_SWEEPS symmetric Gauss-Seidel
  * sweeps: a bounded cost, and as accurate here as a dense Newton solve (measured). */
-static void coarse_solve(rctx *c, lvl *L)
+static void coarse_solve(rctx *c, lvl *L, int sweeps)
 {
     int k;
-    for (k = 0; k < COARSE_SWEEPS; k++) {
+    for (k = 0; k < sweeps; k++) {
         sweep(c, L, k & 1);
     }
 }
@@ -1380,7 +1707,7 @@ static void vcycle(rctx *c, int l)
     int k, tries;
     float *tau_keep;
     if (l == c->nl - 1) {
-        coarse_solve(c, F);
+        coarse_solve(c, F, COARSE_CYCLE_SWEEPS);
         return;
     }
     for (k = 0; k < FAS_PRE; k++) {
@@ -1471,16 +1798,33 @@ static size_t areas(const lvl *L, ust_real *a3, ust_real *a2, ust_real *err)
     return ok;
 }
 
-/* The blank position of vertex v of level L: its own, or on a coarse level while stage 3
- * runs, that of the finest vertex it stands for. */
+/* The blank position of vertex v of level L while stage 3 runs on the base level: a
+ * coarser level's vertex stands for the base vertex it was chosen from. */
 static ust_vec2 pos_of(const rctx *c, const lvl *L, size_t v)
 {
-    const lvl *F;
-    if (L->p != NULL) {
+    const lvl *B = &c->L[c->base];
+    if (L == B) {
         return L->p[v];
     }
-    F = L->fine;
-    return F->p[rep_of(c, F, (size_t)L->ri0[v / L->n] * F->n + L->rj0[v % L->n])];
+    return B->p[rep_of(c, B, (size_t)L->rb[v / L->n] * B->n + L->cb[v % L->n])];
+}
+
+/* Makes level b the base of stage 3: the maps of the coarser levels' rows and columns to
+ * its own. */
+static void set_base(rctx *c, int b)
+{
+    int l;
+    uint32_t k;
+    c->base = b;
+    for (l = b + 1; l < c->nl; l++) {
+        lvl *L = &c->L[l];
+        for (k = 0; k < L->m; k++) {
+            L->rb[k] = l == b + 1 ? L->ri[k] : c->L[l - 1].rb[L->ri[k]];
+        }
+        for (k = 0; k < L->n; k++) {
+            L->cb[k] = l == b + 1 ? L->rj[k] : c->L[l - 1].cb[L->rj[k]];
+        }
+    }
 }
 
 static ust_real phi_get(const lvl *L, size_t v)
@@ -1541,19 +1885,87 @@ static void poisson_row(const rctx *c, const lvl *L, size_t r, size_t ncp, ust_r
     *rhs = L->rhs != NULL ? RF(L->rhs[r]) : b / 3;
 }
 
-static void poisson_sweep(const rctx *c, lvl *L, int backward)
+/* poisson_row() of vertex (i, j) of level L; interior vertices with no welded copy read
+ * their 3 x 3 neighbourhood once (and divide once per triangle). */
+static void poisson_row_at(const rctx *c, const lvl *L, uint32_t i, uint32_t j, ust_real *diag,
+                           ust_real *off, ust_real *rhs)
 {
-    size_t N = (size_t)L->m * L->n, k;
-    for (k = 0; k < N; k++) {
-        size_t v = backward ? N - 1 - k : k, ncp;
-        ust_real d, o, b;
-        if (c->w != 0 && rep_of(c, L, v) != v) {
+    static const signed char tq[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, -1}, {-1, 0}, {0, -1}};
+    static const signed char tr[6][2] = {{1, 1}, {0, 1}, {-1, 0}, {0, -1}, {-1, -1}, {1, 0}};
+    uint32_t m = L->m, n = L->n;
+    size_t v = (size_t)i * n + j, ai[6];
+    const lvl *B = &c->L[c->base];
+    ust_vec2 X[3][3];
+    ust_real ph[3][3], d = 0, o = 0, b = 0;
+    int a, e, s;
+    if (i == 0 || j == 0 || i + 1 >= m || j + 1 >= n ||
+        (c->w != 0 && copies(c, L, v, c->cp) > 1)) {
+        poisson_row(c, L, v, copies(c, L, v, c->cp), diag, off, rhs);
+        return;
+    }
+    for (a = 0; a < 3; a++) {
+        for (e = 0; e < 3; e++) {
+            uint32_t ii = i + (uint32_t)a - 1, jj = j + (uint32_t)e - 1;
+            size_t u = (size_t)ii * n + jj, ub;
+            if (c->w != 0) {
+                u = usti_dev_rep(c->w, m, n, ii, jj);
+            }
+            ph[a][e] = phi_get(L, u);
+            if (L == B) {
+                X[a][e] = L->p[u];
+            } else {
+                uint32_t bi = L->rb[ii], bj = L->cb[jj];
+                ub = c->w != 0 ? usti_dev_rep(c->w, B->m, B->n, bi, bj) : (size_t)bi * B->n + bj;
+                X[a][e] = B->p[ub];
+            }
+        }
+    }
+    ai[0] = v * NREF + R_ALO;
+    ai[1] = v * NREF + R_AUP;
+    ai[2] = (v - n) * NREF + R_ALO;
+    ai[3] = (v - n - 1) * NREF + R_ALO;
+    ai[4] = (v - n - 1) * NREF + R_AUP;
+    ai[5] = (v - 1) * NREF + R_AUP;
+    for (s = 0; s < 6; s++) {
+        ust_real A = RF(L->ref[ai[s]]), cr2, cq, cr, inv;
+        ust_vec2 P = X[1][1], Q = X[1 + tq[s][0]][1 + tq[s][1]], R = X[1 + tr[s][0]][1 + tr[s][1]];
+        if (!(A > 0)) {
             continue;
         }
-        ncp = copies(c, L, v, c->cp);
-        poisson_row(c, L, v, ncp, &d, &o, &b);
-        if (d > 0) {
-            phi_set(L, v, (b + o) / d);
+        cr2 = (Q.x - P.x) * (R.y - P.y) - (Q.y - P.y) * (R.x - P.x);
+        b += UST_R(0.5) * cr2 - A;
+        if (!(cr2 > 0)) {
+            continue;
+        }
+        inv = UST_R(1.0) / cr2;
+        cq = ((P.x - Q.x) * (R.x - Q.x) + (P.y - Q.y) * (R.y - Q.y)) * inv;
+        cr = ((P.x - R.x) * (Q.x - R.x) + (P.y - R.y) * (Q.y - R.y)) * inv;
+        d += UST_R(0.5) * (cq + cr);
+        o += UST_R(0.5) * (cr * ph[1 + tq[s][0]][1 + tq[s][1]] +
+                           cq * ph[1 + tr[s][0]][1 + tr[s][1]]);
+    }
+    *diag = d;
+    *off = o;
+    *rhs = L->rhs != NULL ? RF(L->rhs[v]) : b / 3;
+}
+
+static void poisson_sweep(const rctx *c, lvl *L, int backward)
+{
+    uint32_t m = L->m, n = L->n, i, j, k, q;
+    for (k = 0; k < m; k++) {
+        i = backward ? m - 1 - k : k;
+        for (q = 0; q < n; q++) {
+            size_t v;
+            ust_real d, o, b;
+            j = backward ? n - 1 - q : q;
+            v = (size_t)i * n + j;
+            if (c->w != 0 && usti_dev_rep(c->w, m, n, i, j) != v) {
+                continue;
+            }
+            poisson_row_at(c, L, i, j, &d, &o, &b);
+            if (d > 0) {
+                phi_set(L, v, (b + o) / d);
+            }
         }
     }
 }
@@ -1581,13 +1993,11 @@ static void poisson_vcycle(rctx *c, int l)
     }
     for (v = 0; v < N; v++) {
         ust_real d, o, res, b;
-        size_t ncp;
         int np;
         if (c->w != 0 && rep_of(c, F, v) != v) {
             continue;
         }
-        ncp = copies(c, F, v, c->cp);
-        poisson_row(c, F, v, ncp, &d, &o, &b);
+        poisson_row_at(c, F, (uint32_t)(v / F->n), (uint32_t)(v % F->n), &d, &o, &b);
         res = b - (d * phi_get(F, v) - o);
         np = parents(c, F, C, v, par, wt);
         for (k = 0; k < np; k++) {
@@ -1830,7 +2240,7 @@ static size_t scan_rows(rctx *c, origin *og, ust_real *tau, ust_real *trow)
  * no triangle keeps less than KEEP_DISPLACE of its area, none flips. */
 static void redistribute(rctx *c)
 {
-    lvl *L = &c->L[0];
+    lvl *L = &c->L[c->base];
     uint32_t m = L->m, n = L->n, i, j;
     size_t N = (size_t)m * n, v, ncp;
     ust_real a3, a2, e0, sc, mean = 0, cnt = 0;
@@ -1848,8 +2258,8 @@ static void redistribute(rctx *c)
         L->p[v].y *= sc;
         L->phi[v] = 0;
     }
-    for (k = 0; k < POISSON_CYCLES; k++) {
-        poisson_vcycle(c, 0);
+    for (k = 0; k < c->pcycles; k++) {
+        poisson_vcycle(c, c->base);
     }
     for (v = 0; v < N; v++) {
         if (c->w == 0 || rep_of(c, L, v) == v) {
@@ -1933,20 +2343,66 @@ static void redistribute(rctx *c)
     }
 }
 
+
+/* ---- The cascade ----------------------------------------------------------------------- */
+
+/* Level l's positions interpolated from level l + 1 (prolong_dev, with its temporary). */
+static ust_status prolong(rctx *c, int l, ust_arena *scratch, ust_diag *diag)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    float *wsum = UST_NEW(scratch, float, (size_t)c->L[l].m * c->L[l].n);
+    if (wsum == NULL) {
+        return ust_arena_oom(scratch, diag, "develop: interpolation");
+    }
+    prolong_dev(c, &c->L[l + 1], &c->L[l], wsum);
+    ust_arena_restore(scratch, mk);
+    return UST_OK;
+}
+
+/* `steps` area redistribution steps (stage 3) on level `base`, each with `cycles` Poisson
+ * V-cycles over the levels below it, whose positions are injected from it first. */
+static ust_status area_steps(rctx *c, int base, int steps, int cycles, ust_arena *scratch,
+                             ust_diag *diag)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    int l, k;
+    set_base(c, base);
+    c->pcycles = cycles;
+    for (l = base; l < c->nl; l++) {
+        size_t NL = (size_t)c->L[l].m * c->L[l].n;
+        c->L[l].phi = l == base ? UST_NEW(scratch, ust_real, NL) : NULL;
+        c->L[l].phic = l == base ? NULL : UST_NEW(scratch, float, NL);
+        c->L[l].rhs = l == base ? NULL : UST_NEW(scratch, float, NL);
+        if (l == base ? c->L[l].phi == NULL : (c->L[l].phic == NULL || c->L[l].rhs == NULL)) {
+            ust_arena_restore(scratch, mk);
+            return ust_arena_oom(scratch, diag, "develop: area redistribution");
+        }
+    }
+    for (k = 0; k < steps; k++) {
+        redistribute(c);
+    }
+    for (l = base; l < c->nl; l++) {
+        c->L[l].phi = NULL;
+        c->L[l].phic = NULL;
+        c->L[l].rhs = NULL;
+    }
+    ust_arena_restore(scratch, mk);
+    return UST_OK;
+}
+
 /* ---- The method ------------------------------------------------------------------------ */
 
 ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_frame *fr,
                                const ust_develop_opts *o, ust_vec2 *pos,
                                size_t case_count[UST_CASE_COUNT], size_t *starts,
-                               size_t starts_cap, size_t *start_count, ust_arena *scratch,
-                               ust_diag *diag)
+                               size_t starts_cap, size_t *start_count, unsigned char *plateau,
+                               size_t *plateau_count, ust_arena *scratch, ust_diag *diag)
 {
-    ust_arena_mark m0 = ust_arena_save(scratch), m1;
+    ust_arena_mark m0 = ust_arena_save(scratch), m1, m2, pm[LEVELS_MAX];
     rctx *c;
-    unsigned char *plateau;
     size_t N = (size_t)g->m * g->n, nstart = 0, nplat = 0, v, s0;
     ust_status st;
-    int l, k;
+    int l, K;
     c = UST_NEW(scratch, rctx, 1);
     if (c == NULL) {
         st = ust_arena_oom(scratch, diag, "develop");
@@ -1954,7 +2410,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     }
     memset(c, 0, sizeof *c);
     c->w = welds;
-    st = usti_develop_find_starts(g, welds, fr, o, starts, starts_cap, &nstart, NULL, &nplat,
+    st = usti_develop_find_starts(g, welds, fr, o, starts, starts_cap, &nstart, plateau, &nplat,
                                   scratch);
     if (st != UST_OK) {
         if (st == UST_ENOMEM) {
@@ -1974,16 +2430,39 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         (void)ust_arena_oom(scratch, diag, "develop: grid hierarchy");
         goto fail;
     }
-    /* ---- stage 2: full multigrid on the balanced energy */
+    /* ---- stage 2: full multigrid on the balanced energy, coarsest level to the base */
     m1 = ust_arena_save(scratch);
+    {
+        plan pl;
+        make_plan(g->m, g->n, &pl);
+        K = base_of(&pl);
+    }
+    c->rowbuf = UST_NEW(scratch, ust_vec2, 2 * (size_t)g->n);
+    c->rowd = UST_NEW(scratch, ust_vec2, 3 * (size_t)g->n);
+    c->trow = UST_NEW(scratch, ust_real, g->m);
+    c->tau_row = UST_NEW(scratch, ust_real, g->m);
+    if (c->rowbuf == NULL || c->rowd == NULL || c->trow == NULL || c->tau_row == NULL) {
+        st = ust_arena_oom(scratch, diag, "develop: area redistribution");
+        goto fail;
+    }
+    /* positions of the levels 1 .. K (the finer ones last: each is released once the
+     * level above it is interpolated), then those of the coarser levels and the FAS
+     * right-hand sides, for stage 2 only */
     for (l = 1; l < c->nl; l++) {
         size_t NC = (size_t)c->L[l].m * c->L[l].n;
+        if (l == K + 1) {
+            m2 = ust_arena_save(scratch);
+        }
+        pm[l] = ust_arena_save(scratch);
         c->L[l].p = UST_NEW(scratch, ust_vec2, NC);
-        c->L[l].tau_buf = UST_NEW(scratch, float, 2 * NC);
-        if (c->L[l].p == NULL || c->L[l].tau_buf == NULL) {
+        c->L[l].tau_buf = l > K ? UST_NEW(scratch, float, 2 * NC) : NULL;
+        if (c->L[l].p == NULL || (l > K && c->L[l].tau_buf == NULL)) {
             st = ust_arena_oom(scratch, diag, "develop: multigrid");
             goto fail;
         }
+    }
+    if (K + 1 >= c->nl) {
+        m2 = ust_arena_save(scratch);
     }
     {
         lvl *C = &c->L[c->nl - 1];
@@ -2008,32 +2487,34 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
                 best = v;
             }
         }
-        /* the better of two guesses (fewest flipped triangles, then lowest energy): the
-         * rigid unfolding, exact for developable parts, and geodesic polar coordinates,
-         * which never close a ring wrongly (a cup's wall) */
+        /* the better solution (fewest flipped triangles, then lowest energy) from two
+         * guesses: the rigid unfolding, exact for developable parts, and geodesic polar
+         * coordinates, which never close a ring wrongly (a cup's wall) */
         c->wa = W_AREA_F0;
         {
             ust_vec2 keep[COARSE_SIDE * COARSE_SIDE];
             ust_real e1 = UST_REAL_MAX, e2;
             size_t f1 = (size_t)-1, f2;
             if (march_guess(c, C, proj, best)) {
+                coarse_solve(c, C, COARSE_SWEEPS);
                 f1 = total_energy(c, C, &e1);
                 memcpy(keep, C->p, NC * sizeof(ust_vec2));
             }
             polar_guess(c, C, proj, best);
             sync_copies(c, C);
+            coarse_solve(c, C, COARSE_SWEEPS);
             f2 = total_energy(c, C, &e2);
             if (better(f1, e1, f2, e2)) {
                 memcpy(C->p, keep, NC * sizeof(ust_vec2));
             }
         }
     }
-    c->wa = W_AREA_F0;
-    coarse_solve(c, &c->L[c->nl - 1]);
-    for (l = c->nl - 2; l >= 0; l--) {
+    for (l = c->nl - 2; l >= K; l--) {
         int cyc, ncyc = l == 0 ? FMG_CYCLES_FINE : l == 1 ? FMG_CYCLES_1 : FMG_CYCLES;
-        prolong_positions(c, &c->L[l + 1], &c->L[l]);
-        c->L[l].tau = NULL;
+        st = prolong(c, l, scratch, diag);
+        if (st != UST_OK) {
+            goto fail;
+        }
         for (cyc = 0; cyc < ncyc; cyc++) {
             vcycle(c, l);
         }
@@ -2041,53 +2522,45 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
     for (l = 0; l < c->nl; l++) {
         c->L[l].tau = NULL;
         c->L[l].tau_buf = NULL;
-        if (l > 0) {
-            c->L[l].p = NULL; /* released: stage 3 reads the finest positions */
+        if (l > K) {
+            c->L[l].p = NULL;
         }
     }
-    ust_arena_restore(scratch, m1);
-    /* ---- stage 3: area redistribution */
-    c->rowbuf = UST_NEW(scratch, ust_vec2, 2 * (size_t)g->n);
-    c->rowd = UST_NEW(scratch, ust_vec2, 3 * (size_t)g->n);
-    c->trow = UST_NEW(scratch, ust_real, g->m);
-    c->tau_row = UST_NEW(scratch, ust_real, g->m);
-    if (c->rowbuf == NULL || c->rowd == NULL || c->trow == NULL || c->tau_row == NULL) {
-        st = ust_arena_oom(scratch, diag, "develop: area redistribution");
+    ust_arena_restore(scratch, m2);
+    /* ---- stages 3 and 4 on the base level: area redistribution and polishing */
+    st = area_steps(c, K, POISSON_STEPS, POISSON_CYCLES, scratch, diag);
+    if (st != UST_OK) {
         goto fail;
     }
-    for (l = 0; l < c->nl; l++) {
-        size_t NL = (size_t)c->L[l].m * c->L[l].n;
-        c->L[l].phi = l == 0 ? UST_NEW(scratch, ust_real, NL) : NULL;
-        c->L[l].phic = l == 0 ? NULL : UST_NEW(scratch, float, NL);
-        c->L[l].rhs = l == 0 ? NULL : UST_NEW(scratch, float, NL);
-        if (l == 0 ? c->L[l].phi == NULL : (c->L[l].phic == NULL || c->L[l].rhs == NULL)) {
-            st = ust_arena_oom(scratch, diag, "develop: area redistribution");
+    st = polish(c, K, o->sweeps, scratch, diag);
+    if (st != UST_OK) {
+        goto fail;
+    }
+    /* ---- stage 5: the finer levels, each interpolated from the one below and polished */
+    for (l = K - 1; l >= 0; l--) {
+        int sw = l == K - 1 ? o->sweeps : (o->sweeps + 3) / 4;
+        st = prolong(c, l, scratch, diag);
+        if (st != UST_OK) {
+            goto fail;
+        }
+        c->L[l + 1].p = NULL;
+        ust_arena_restore(scratch, pm[l + 1]);
+        if (l == K - 1) {
+            st = area_steps(c, l, 1, 1, scratch, diag);
+            if (st != UST_OK) {
+                goto fail;
+            }
+        }
+        st = polish(c, l, sw, scratch, diag);
+        if (st != UST_OK) {
             goto fail;
         }
     }
-    for (k = 0; k < POISSON_STEPS; k++) {
-        redistribute(c);
+    for (l = 1; l < c->nl; l++) {
+        c->L[l].p = NULL;
     }
     ust_arena_restore(scratch, m1);
-    /* ---- stage 4: area polishing */
-    c->wa = W_AREA_POLISH;
-    for (k = 0; k < o->sweeps; k++) {
-        sweep_skip(c, &c->L[0], k & 1, POLISH_SKIP);
-    }
-    /* ---- report: the cases, with the first start's plateau marked again (its marks were
-     * not kept through the method, to save a byte per vertex) */
-    ust_arena_restore(scratch, m1);
-    plateau = UST_NEW(scratch, unsigned char, N);
-    if (plateau == NULL) {
-        st = ust_arena_oom(scratch, diag, "develop");
-        goto fail;
-    }
-    st = usti_develop_find_starts(g, welds, fr, o, starts, starts_cap, &nstart, plateau, &nplat,
-                                  scratch);
-    if (st != UST_OK) {
-        (void)ust_arena_oom(scratch, diag, "develop: start points");
-        goto fail;
-    }
+    /* ---- report: the cases */
     for (v = 0; v < N; v++) {
         s0 = rep_of(c, &c->L[0], v);
         if (s0 != v) {
@@ -2107,6 +2580,7 @@ ust_status usti_develop_robust(const ust_grid *g, uint32_t welds, const usti_fra
         case_count[UST_CASE_START]++;
     }
     *start_count = nstart;
+    *plateau_count = nplat;
     ust_arena_restore(scratch, m0);
     return UST_OK;
 fail:

@@ -75,14 +75,11 @@ XFAILN=0
 
 # known NAME: 0 (and the reason in KWHY) if case NAME is a known failure.
 known() {
+    # Nothing is known to fail today. An entry looks like:
+    #   "develop: cup.igs --grid 3x3: ...") KWHY="where the bug is"; return 0 ;;
     case "$1" in
-    "develop: dome.igs --grid 3x3: a sane blank or a clear refusal (JSON)" | \
-        "develop: cup.igs --grid 3x3: a sane blank or a clear refusal (JSON)")
-        KWHY="ust_develop (robust) on a 3x3 grid with a pole: exit 0 with -100 % area and 2 flipped triangles"
-        ;;
     *) return 1 ;;
     esac
-    return 0
 }
 
 # result NAME PASSED MESSAGE CRASHED: counts one case.
@@ -1933,7 +1930,7 @@ PYEOF
     # A failed run over an existing report leaves it as it was, byte for byte.
     ust report "$FIX/hood.igs" --out "$T/o/old" --grid 12x12 --size 64x64 --frames 2 --quiet
     (cd "$T/o/old" && cksum ./* >"$T/old.sum")
-    for spec in "sphere.igs 20x20 develop" "bad/nan.igs 20x20 read" "cup.igs 3x3 files"; do
+    for spec in "sphere.igs 20x20 develop" "bad/nan.igs 20x20 read" "cup.igs 3x3 develop"; do
         # shellcheck disable=SC2086
         set -- $spec
         begin "report: a failure in stage '$3' ($1 --grid $2) leaves the old report as it was"
