@@ -12,6 +12,7 @@
 #include "bench.h"
 #ifdef __linux__
 #include <sched.h>
+#include <sys/mman.h>
 #endif
 
 static const struct {
@@ -102,11 +103,29 @@ static void print_machine(void)
         const char *pinned = "not pinned";
         double load = -1;
 #ifdef __linux__
+        /* The highest-numbered CPU allowed (or USTB_CPU): CPU 0 takes most interrupts, and
+         * on the development VM it measured 30% slower than CPU 1 for the same work. */
+        static char pin_text[48];
         cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(0, &set);
-        if (sched_setaffinity(0, sizeof set, &set) == 0) {
-            pinned = "pinned to CPU 0";
+        const char *want = getenv("USTB_CPU");
+        int core = -1, k;
+        if (sched_getaffinity(0, sizeof set, &set) == 0) {
+            for (k = CPU_SETSIZE - 1; k >= 0 && core < 0; k--) {
+                if (CPU_ISSET(k, &set)) {
+                    core = k;
+                }
+            }
+        }
+        if (want != NULL) {
+            core = atoi(want);
+        }
+        if (core >= 0 && core < CPU_SETSIZE) {
+            CPU_ZERO(&set);
+            CPU_SET(core, &set);
+            if (sched_setaffinity(0, sizeof set, &set) == 0) {
+                snprintf(pin_text, sizeof pin_text, "pinned to CPU %d", core);
+                pinned = pin_text;
+            }
         }
 #endif
         f = fopen("/proc/loadavg", "r");
@@ -128,16 +147,30 @@ static void print_machine(void)
 int main(int argc, char **argv)
 {
     size_t out_bytes = (size_t)2 << 30, scratch_bytes = (size_t)1 << 30;
-    unsigned char *mem = (unsigned char *)malloc(out_bytes + scratch_bytes);
+    unsigned char *mem = NULL;
+#ifdef __linux__
+    void *aligned = NULL;
+    /* 2 MiB aligned, so that huge pages can back the whole arena (see below). */
+    if (posix_memalign(&aligned, (size_t)2 << 20, out_bytes + scratch_bytes) == 0) {
+        mem = (unsigned char *)aligned;
+    }
+#else
+    mem = (unsigned char *)malloc(out_bytes + scratch_bytes);
+#endif
     size_t i;
     int pass;
     if (mem == NULL) {
         fprintf(stderr, "bench: cannot reserve arenas\n");
         return 1;
     }
+#ifdef MADV_HUGEPAGE
+    /* Huge pages where the kernel has them, for all of the arena or none: with a mix,
+     * the same stage measured 170 or 600 ns/vertex from run to run (TLB misses). */
+    (void)madvise(mem, out_bytes + scratch_bytes, MADV_HUGEPAGE);
+#endif
     /* Touch every page once: otherwise the first run over fresh memory pays the kernel's
-     * page faults (about 2x the tessellation time at 400^2), which a long-lived arena, the
-     * way the library is meant to be used, never does. */
+     * page faults, which a long-lived arena, the way the library is meant to be used,
+     * never does. */
     memset(mem, 0, out_bytes + scratch_bytes);
     print_machine();
     /* The combined table first (issue 9), then each module's own rows. */
