@@ -636,21 +636,6 @@ static float select_kth(const float *x, size_t n, size_t k, uint32_t *hist)
     }
 }
 
-/* ---- Compensated sums ------------------------------------------------------------------ *
- * Area totals add m n terms: a plain float sum drifts by about sqrt(m n) units in the last
- * place, which is more than the float build's blank-to-part area agreement. Kahan's
- * compensated sum keeps them to a few units (deterministic with -ffp-contract=off). */
-typedef struct ksum {
-    ust_real s, c;
-} ksum;
-
-static void ksum_add(ksum *k, ust_real x)
-{
-    ust_real y = x - k->c, t = k->s + y;
-    k->c = (t - k->s) - y;
-    k->s = t;
-}
-
 /* ---- Placement of a robust blank -------------------------------------------------------- */
 
 /* Scales pos to area `want` about the origin, mirrors it when the part is clockwise seen
@@ -750,7 +735,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     ust_vec2 *pos, *outl;
     size_t *starts;
     ust_real lo[3], hi[3], diagl, a3 = 0, a2 = 0, sproj = 0, mean, tol;
-    ksum ka3 = {0, 0}, ka2 = {0, 0};
+    usti_ksum ka3 = {0, 0}, ka2 = {0, 0};
     ust_real p99 = 0, emax = 0, per = 0;
     ust_vec2 bmin, bmax;
     ust_status st;
@@ -808,7 +793,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             ust_vec3 P = g->pos[a];
             ust_vec3 u = usti_v3_sub(g->pos[a + n], P), w = usti_v3_sub(g->pos[a + n + 1], P);
             ust_vec3 x = usti_v3_sub(g->pos[a + 1], P);
-            ksum_add(&ka3, UST_R(0.5) * (usti_v3_len(usti_v3_cross(u, w)) +
+            usti_ksum_add(&ka3, UST_R(0.5) * (usti_v3_len(usti_v3_cross(u, w)) +
                                          usti_v3_len(usti_v3_cross(w, x))));
             sproj += usti_v3_dot(usti_v3_add(usti_v3_cross(u, w), usti_v3_cross(w, x)), fr.d);
         }
@@ -891,10 +876,10 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
             a3t[t] = t0 > tol ? t0 : -1;
             a3t[t + 1] = t1 > tol ? t1 : -1;
             if (t0 > tol) {
-                ksum_add(&ka3, t0);
+                usti_ksum_add(&ka3, t0);
             }
             if (t1 > tol) {
-                ksum_add(&ka3, t1);
+                usti_ksum_add(&ka3, t1);
             }
         }
     }
@@ -902,18 +887,18 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
     if (used == UST_DEVELOP_ROBUST) {
         /* exact total area, mirror, placement under the punch face (the first start's
          * plateau, or the start and its edge neighbours) */
-        ksum k2 = {0, 0};
+        usti_ksum k2 = {0, 0};
         for (i = 0; i + 1 < m; i++) {
             for (j = 0; j + 1 < n; j++) {
                 size_t a = (size_t)i * n + j, t = 2 * ((size_t)i * (n - 1) + j);
                 const ust_vec2 *pa = &pos[a], *pb = &pos[a + n], *pc = &pos[a + n + 1];
                 const ust_vec2 *pd = &pos[a + 1];
                 if (a3t[t] > 0) {
-                    ksum_add(&k2, UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
+                    usti_ksum_add(&k2, UST_R(0.5) * ((pb->x - pa->x) * (pc->y - pa->y) -
                                                 (pb->y - pa->y) * (pc->x - pa->x)));
                 }
                 if (a3t[t + 1] > 0) {
-                    ksum_add(&k2, UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
+                    usti_ksum_add(&k2, UST_R(0.5) * ((pc->x - pa->x) * (pd->y - pa->y) -
                                                 (pc->y - pa->y) * (pd->x - pa->x)));
                 }
             }
@@ -945,7 +930,7 @@ static ust_status develop_once(const ust_grid *g, const ust_develop_opts *o, ust
                     ndeg++;
                     continue;
                 }
-                ksum_add(&ka2, A2);
+                usti_ksum_add(&ka2, A2);
                 nflip += A2 <= 0;
                 e = usti_fabs(A2 / A3 - 1);
                 emax = usti_max(emax, e);

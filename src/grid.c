@@ -577,26 +577,20 @@ ust_real ust_grid_triangle_area(const ust_grid *g, size_t t)
 
 ust_real ust_grid_area(const ust_grid *g)
 {
-    /* Kahan summation per row, then over rows (-ffp-contract=off keeps it exact). */
-    ust_real total = UST_R(0.0), tc = UST_R(0.0);
+    /* Compensated sums per row, then over rows. */
+    usti_ksum total = {UST_R(0.0), UST_R(0.0)};
     uint32_t i, j;
     if (g->m < 2 || g->n < 2) {
         return UST_R(0.0);
     }
     for (i = 0; i + 1 < g->m; i++) {
-        ust_real sum = UST_R(0.0), c = UST_R(0.0), y, t;
+        usti_ksum row = {UST_R(0.0), UST_R(0.0)};
         const ust_vec3 *r0 = g->pos + (size_t)i * g->n, *r1 = r0 + g->n;
         for (j = 0; j + 1 < g->n; j++) {
-            ust_real a = tri_area(r0[j], r1[j], r1[j + 1]) + tri_area(r0[j], r1[j + 1], r0[j + 1]);
-            y = a - c;
-            t = sum + y;
-            c = (t - sum) - y;
-            sum = t;
+            usti_ksum_add(&row, tri_area(r0[j], r1[j], r1[j + 1]) +
+                                    tri_area(r0[j], r1[j + 1], r0[j + 1]));
         }
-        y = sum - tc;
-        t = total + y;
-        tc = (t - total) - y;
-        total = t;
+        usti_ksum_add(&total, row.s);
     }
-    return total;
+    return total.s;
 }

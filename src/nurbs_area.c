@@ -115,16 +115,6 @@ typedef struct cell {
     int depth;
 } cell;
 
-typedef struct ksum {
-    ust_real s, c;
-} ksum;
-
-static void kadd(ksum *k, ust_real x)
-{
-    ust_real y = x - k->c, t = k->s + y;
-    k->c = (t - k->s) - y;
-    k->s = t;
-}
 
 /* Parameter interval of knot span `span` clipped to [lo, hi]; false if empty. */
 static bool span_part(const ust_real *knots, int span, ust_real lo, ust_real hi, ust_real *a,
@@ -141,7 +131,7 @@ ust_status ust_nurbs_area(const ust_nurbs_surface *s, ust_real rel_tol, int max_
     cell stk[UST_NURBS_AREA_DEPTH_MAX + 2];
     ust_status st;
     ust_real ulo, uhi, vlo, vhi, dom, tol, est;
-    ksum total = {0, 0}, errs = {0, 0};
+    usti_ksum total = {0, 0}, errs = {0, 0};
     int su, sv;
     UST_ASSERT(area != NULL);
     if ((st = ust_nurbs_validate(s, diag)) != UST_OK) {
@@ -163,7 +153,7 @@ ust_status ust_nurbs_area(const ust_nurbs_surface *s, ust_real rel_tol, int max_
     dom = (uhi - ulo) * (vhi - vlo);
     /* A first estimate from one rule per cell sets the absolute tolerance. */
     {
-        ksum e0 = {0, 0};
+        usti_ksum e0 = {0, 0};
         for (sv = s->degree_v; sv < s->count_v; sv++) {
             ust_real va, vb;
             if (!span_part(s->knots_v, sv, vlo, vhi, &va, &vb)) {
@@ -172,7 +162,7 @@ ust_status ust_nurbs_area(const ust_nurbs_surface *s, ust_real rel_tol, int max_
             for (su = s->degree_u; su < s->count_u; su++) {
                 ust_real ua, ub;
                 if (span_part(s->knots_u, su, ulo, uhi, &ua, &ub)) {
-                    kadd(&e0, quad_cell(s, su, sv, ua, ub, va, vb));
+                    usti_ksum_add(&e0, quad_cell(s, su, sv, ua, ub, va, vb));
                 }
             }
         }
@@ -220,8 +210,8 @@ ust_status ust_nurbs_area(const ust_nurbs_surface *s, ust_real rel_tol, int max_
                  * is accepted with its error estimate: what counts is the sum. */
                 if (diff <= share || c.depth >= max_depth || !(um > c.ua && um < c.ub) ||
                     !(vm > c.va && vm < c.vb)) {
-                    kadd(&total, split_u ? ql + qr : qb + qt);
-                    kadd(&errs, diff);
+                    usti_ksum_add(&total, split_u ? ql + qr : qb + qt);
+                    usti_ksum_add(&errs, diff);
                     continue;
                 }
                 UST_ASSERT(top + 2 <= (int)(sizeof stk / sizeof stk[0]));

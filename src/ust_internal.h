@@ -51,6 +51,22 @@ static inline bool usti_isfinite(ust_real x)
     return x == x && x - x == x - x;
 }
 
+/* ---- Compensated sums ------------------------------------------------------------- */
+
+/* Kahan's compensated sum: totals of m n terms (areas) drift by about sqrt(m n) units in
+ * the last place with a plain sum, which exceeds the float build's area agreement; this
+ * keeps them to a few units. Deterministic with -ffp-contract=off. Start with {0, 0}. */
+typedef struct usti_ksum {
+    ust_real s, c;
+} usti_ksum;
+
+static inline void usti_ksum_add(usti_ksum *k, ust_real x)
+{
+    ust_real y = x - k->c, t = k->s + y;
+    k->c = (t - k->s) - y;
+    k->s = t;
+}
+
 /* ---- Small vector helpers --------------------------------------------------------- */
 
 static inline ust_vec3 usti_v3(ust_real x, ust_real y, ust_real z)
