@@ -52,6 +52,12 @@ void cli_error_diag(const char *file, const ust_diag *d);
 void cli_error(const char *fmt, ...);
 /* Prints a usage error and the hint "see 'unstamp CMD --help'"; returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *fmt, ...);
+/* The end of the options and the one file name after it, for a command's argument loop:
+ * argv[i] "--" (the first time) sets *dashdash; after it argv[i] is the file name, stored
+ * in *path. Returns 0 if argv[i] was taken so (the loop continues), CLI_USAGE after the
+ * message if a second file name follows, or -1 if argv[i] is neither (an option, or a
+ * file name before "--", for the command's own parsing). */
+int cli_dashdash(const char *cmd, char **argv, int i, int *dashdash, const char **path);
 /* Progress line on stderr (suppressed when quiet). */
 void cli_progress(const cli_env *env, const char *fmt, ...);
 

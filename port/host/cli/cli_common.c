@@ -80,6 +80,22 @@ int cli_usage_error(const char *cmd, const char *fmt, ...)
     return CLI_USAGE;
 }
 
+int cli_dashdash(const char *cmd, char **argv, int i, int *dashdash, const char **path)
+{
+    if (!*dashdash && cli_flag(argv, i, "--")) {
+        *dashdash = 1;
+        return 0;
+    }
+    if (!*dashdash) {
+        return -1;
+    }
+    if (*path != NULL) {
+        return cli_usage_error(cmd, "one input file only ('%s' and '%s')", *path, argv[i]);
+    }
+    *path = argv[i];
+    return 0;
+}
+
 void cli_progress(const cli_env *env, const char *fmt, ...)
 {
     va_list ap;

@@ -114,18 +114,12 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
     cli_anim_opts ao;
     frame_ctx fctx;
     cli_view_opts_default(&vo);
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (path != NULL) {
-                return cli_usage_error("animate", "one input file only ('%s' and '%s')", path,
-                                       argv[i]);
+        if ((dd = cli_dashdash("animate", argv, i, &dashdash, &path)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            path = argv[i];
             continue;
         }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {

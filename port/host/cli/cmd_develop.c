@@ -29,18 +29,12 @@ int cli_cmd_develop(cli_env *env, int argc, char **argv)
     cli_file f;
     int i, r;
     cli_develop_args_init(&a);
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (input != NULL) {
-                return cli_usage_error("develop", "one input file only ('%s' and '%s')", input,
-                                       argv[i]);
+        if ((dd = cli_dashdash("develop", argv, i, &dashdash, &input)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            input = argv[i];
             continue;
         }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {

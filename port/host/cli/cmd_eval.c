@@ -39,18 +39,12 @@ int cli_cmd_eval(cli_env *env, int argc, char **argv)
     ust_grid g;
     cli_file f;
     uint32_t gi, gj;
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (path != NULL) {
-                return cli_usage_error("eval", "one input file only ('%s' and '%s')", path,
-                                       argv[i]);
+        if ((dd = cli_dashdash("eval", argv, i, &dashdash, &path)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            path = argv[i];
             continue;
         }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {

@@ -340,18 +340,12 @@ int cli_cmd_info(cli_env *env, int argc, char **argv)
     long def;
     uint32_t k;
     ust_status st;
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (path != NULL) {
-                return cli_usage_error("info", "one input file only ('%s' and '%s')", path,
-                                       argv[i]);
+        if ((dd = cli_dashdash("info", argv, i, &dashdash, &path)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            path = argv[i];
             continue;
         }
         int r;

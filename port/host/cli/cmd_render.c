@@ -176,19 +176,13 @@ static int parse_args(int argc, char **argv, render_args *a)
     a->v = V_COUNT;
     cli_strain_opts_default(&a->so);
     cli_view_opts_default(&a->vo);
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
         const char *s = NULL, *arg = argv[i];
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (a->path != NULL) {
-                return cli_usage_error("render", "one input file only ('%s' and '%s')", a->path,
-                                       argv[i]);
+        if ((dd = cli_dashdash("render", argv, i, &dashdash, &a->path)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            a->path = argv[i];
             continue;
         }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {

@@ -47,18 +47,12 @@ int cli_cmd_strain(cli_env *env, int argc, char **argv)
     int json = 0, no_transform = 0, i, r, rc;
     cli_strain_opts_default(&so);
     cli_develop_args_init(&da);
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (path != NULL) {
-                return cli_usage_error("strain", "one input file only ('%s' and '%s')", path,
-                                       argv[i]);
+        if ((dd = cli_dashdash("strain", argv, i, &dashdash, &path)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            path = argv[i];
             continue;
         }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {

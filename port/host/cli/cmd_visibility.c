@@ -302,18 +302,12 @@ int cli_cmd_visibility(cli_env *env, int argc, char **argv)
     ust_vis_result res;
     ust_gmap gm;
     cli_vis_info info;
-    int dashdash = 0;
+    int dashdash = 0, dd;
     for (i = 1; i < argc; i++) {
-        if (!dashdash && cli_flag(argv, i, "--")) {
-            dashdash = 1; /* the end of the options: what follows is a file name */
-            continue;
-        }
-        if (dashdash) {
-            if (file != NULL) {
-                return cli_usage_error("visibility", "one input file only ('%s' and '%s')", file,
-                                       argv[i]);
+        if ((dd = cli_dashdash("visibility", argv, i, &dashdash, &file)) >= 0) {
+            if (dd != 0) {
+                return dd;
             }
-            file = argv[i];
             continue;
         }
         if (cli_flag(argv, i, "--help") || cli_flag(argv, i, "-h")) {
