@@ -262,6 +262,17 @@ static int view_fail(report *r, const char *what, ust_status st, const ust_diag 
     return cli_view_fail(r->o.path, what, st, d);
 }
 
+/* Ends one picture: writes it as `name` if the view `what` drew it (st), else reports the
+ * failure; releases the image back to mark mo either way. */
+static int picture_done(cli_env *env, report *r, ust_arena_mark mo, ust_status st,
+                        const ust_image *img, const ust_diag *d, const char *what,
+                        const char *name, const char *caption)
+{
+    int rc = st == UST_OK ? stage_png(r, img, name, caption) : view_fail(r, what, st, d);
+    ust_arena_restore(&env->out, mo);
+    return rc;
+}
+
 static int strain_picture(cli_env *env, report *r, cli_field which, const char *name,
                           const char *caption)
 {
@@ -273,7 +284,6 @@ static int strain_picture(cli_env *env, report *r, cli_field which, const char *
     ust_diag d;
     ust_status st;
     ust_arena_mark mo = ust_arena_save(&env->out);
-    int rc;
     view_opts(r, &vo, r->o.width, r->o.height);
     cli_view_scene_opts(&vo, &r->grid, &so);
     ust_diag_clear(&d);
@@ -283,9 +293,7 @@ static int strain_picture(cli_env *env, report *r, cli_field which, const char *
         st = ust_scene_strain(&r->grid, &r->blank, &sf, &so, &img, &env->out, &env->scratch,
                               &d);
     }
-    rc = st == UST_OK ? stage_png(r, &img, name, caption) : view_fail(r, "strain", st, &d);
-    ust_arena_restore(&env->out, mo);
-    return rc;
+    return picture_done(env, r, mo, st, &img, &d, "strain", name, caption);
 }
 
 static int pictures(cli_env *env, report *r)
@@ -302,10 +310,8 @@ static int pictures(cli_env *env, report *r)
     cli_view_scene_opts(&vo, &r->grid, &so);
     ust_diag_clear(&d);
     st = ust_scene_part(&r->grid, &so, &img, &env->out, &env->scratch, &d);
-    rc = st == UST_OK ? stage_png(r, &img, "part.png",
-                                  "The part: shaded surface with its parameter grid, box size")
-                      : view_fail(r, "part", st, &d);
-    ust_arena_restore(&env->out, mo);
+    rc = picture_done(env, r, mo, st, &img, &d, "part", "part.png",
+                      "The part: shaded surface with its parameter grid, box size");
     if (rc != 0) {
         return rc;
     }
@@ -313,11 +319,9 @@ static int pictures(cli_env *env, report *r)
     ust_diag_clear(&d);
     st = ust_scene_blank(&r->blank, &r->grid, r->o.da.opts.direction, true, &so, &img, &env->out,
                          &env->scratch, &d);
-    rc = st == UST_OK ? stage_png(r, &img, "blank.png",
-                                  "The developed blank over the part's footprint: mapped grid, "
-                                  "trim line, start points, size")
-                      : view_fail(r, "blank", st, &d);
-    ust_arena_restore(&env->out, mo);
+    rc = picture_done(env, r, mo, st, &img, &d, "blank", "blank.png",
+                      "The developed blank over the part's footprint: mapped grid, trim "
+                      "line, start points, size");
     if (rc != 0) {
         return rc;
     }
@@ -341,11 +345,9 @@ static int pictures(cli_env *env, report *r)
         if (st == UST_OK) {
             st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
         }
-        rc = st == UST_OK ? stage_png(r, &img, "fld.png",
-                                      "Forming-limit diagram: every triangle's (minor, major) "
-                                      "strain, the limit curve and the safety margin")
-                          : view_fail(r, "fld", st, &d);
-        ust_arena_restore(&env->out, mo);
+        rc = picture_done(env, r, mo, st, &img, &d, "fld", "fld.png",
+                          "Forming-limit diagram: every triangle's (minor, major) strain, "
+                          "the limit curve and the safety margin");
         if (rc != 0) {
             return rc;
         }
@@ -357,11 +359,9 @@ static int pictures(cli_env *env, report *r)
         ust_diag_clear(&d);
         st = ust_scene_gauss(r->gmap.n, r->gmap.count, circle, r->o.da.opts.direction, best,
                              &so, &img, &env->out, &env->scratch, &d);
-        rc = st == UST_OK ? stage_png(r, &img, "gauss.png",
-                                      "Gaussian map of the triangle normals, the punch "
-                                      "direction and the best direction")
-                          : view_fail(r, "gauss", st, &d);
-        ust_arena_restore(&env->out, mo);
+        rc = picture_done(env, r, mo, st, &img, &d, "gauss", "gauss.png",
+                          "Gaussian map of the triangle normals, the punch direction and "
+                          "the best direction");
         if (rc != 0) {
             return rc;
         }
@@ -371,11 +371,8 @@ static int pictures(cli_env *env, report *r)
     cli_view_scene_opts(&vo, &r->grid, &so);
     ust_diag_clear(&d);
     st = ust_scene_dieset(&r->grid, &vo.dims, &so, &img, &env->out, &env->scratch, &d);
-    rc = st == UST_OK ? stage_png(r, &img, "dieset.png",
-                                  "The press-forming die set sized from the part")
-                      : view_fail(r, "dieset", st, &d);
-    ust_arena_restore(&env->out, mo);
-    return rc;
+    return picture_done(env, r, mo, st, &img, &d, "dieset", "dieset.png",
+                        "The press-forming die set sized from the part");
 }
 
 /* The forming sequence as `unstamp animate --gif-only` draws it, at half the size. */
