@@ -185,10 +185,6 @@ ust_status usti_iges_read_bspline(const ust_iges *doc, const ust_iges_entity *e,
                                   usti_iges_raw *r, ust_arena *a, usti_iges_build *b,
                                   ust_diag *diag);
 
-/* Reads and validates every entity of the types read; fills the surface list. */
-ust_status usti_iges_entities(ust_iges *doc, usti_iges_build *b, ust_arena *out,
-                              ust_arena *scratch, ust_diag *diag);
-
 /* Reads a pointer parameter (a negated pointer reads as its absolute value) and checks
  * that it is 0 (when allow_zero) or the DE of a directory entry. */
 ust_status usti_iges_get_ptr(const ust_iges *doc, usti_iges_stream *st, const char *what,
@@ -199,8 +195,39 @@ ust_status usti_iges_get_ptr(const ust_iges *doc, usti_iges_stream *st, const ch
 ust_status usti_iges_chain_check(const ust_iges *doc, const ust_iges_entity *e,
                                  ust_diag *diag);
 
+/* The identity as a 3x4 row-major affine map. */
+extern const double usti_iges_identity[12];
+
 /* The composed 124 chain starting at DE `tde` (0: identity) as 3x4 row-major. */
 void usti_iges_chain(const ust_iges *doc, uint32_t tde, double m[12]);
+
+/* The error of an invalid 124 chain from entity `from`: the whole chain is walked when
+ * `full` (getters), else only its first link (the parse finds bad chains with marks in
+ * linear time). UST_OK if nothing is wrong. */
+ust_status usti_iges_chain_error(const ust_iges *doc, const ust_iges_entity *from, bool full,
+                                 ust_diag *diag);
+
+/* Reads and validates entity 124 `e` into m (3x4 row-major); warnings through b. */
+ust_status usti_iges_read_124(const ust_iges *doc, const ust_iges_entity *e, double *m,
+                              usti_iges_build *b, ust_diag *diag);
+
+/* out = a o b (out(x) = a(b(x))) for 3x4 row-major affine maps; out may alias a or b. */
+void usti_iges_mat_mul(const double *a, const double *b, double *out);
+
+/* True for the entity types that are surfaces (108 ... 198, 143, 144). */
+bool usti_iges_is_surface_type(unsigned t);
+
+/* Reads entity 102, 142, 143 or 144 `e` into r; its items into `a` (NULL: checked only);
+ * warnings through b (may be NULL). */
+ust_status usti_iges_read_refs(const ust_iges *doc, const ust_iges_entity *e,
+                               ust_iges_refs *r, ust_arena *a, usti_iges_build *b,
+                               ust_diag *diag);
+
+/* ---- The catalogue (iges_catalog.c) ---------------------------------------------------- */
+
+/* Reads and validates every entity of the types read; fills the surface list. */
+ust_status usti_iges_entities(ust_iges *doc, usti_iges_build *b, ust_arena *out,
+                              ust_arena *scratch, ust_diag *diag);
 
 /* ---- Curves and surfaces other than 126 / 128 (iges_geom.c) ---------------------------- */
 
