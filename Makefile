@@ -54,7 +54,7 @@ HEADERS    := $(sort $(wildcard include/ust_*.h)) include/unstamp.h
 LIB        := $(BUILD)/libunstamp.a
 CLI        := $(BUILD)/unstamp
 
-.PHONY: all help test test-double test-float sanitize cross check-freestanding \
+.PHONY: all help test test-layers test-double test-float sanitize cross check-freestanding \
         bench golden-update run install uninstall clean fuzz test-embedded \
         test-arm test-mips test-riscv test-headers test-example readme-examples
 .DEFAULT_GOAL := all
@@ -136,6 +136,10 @@ $(BUILD)/hdr/%.o: include/%.h
 	$(Q)$(CC) $(ALL_CFLAGS) -c $(@:.o=.c) -o $@
 test-headers: $(HDR_OBJ)
 
+# The core's modules depend one way (issue 18): no cycle through the symbols of src/*.o.
+test-layers: $(CORE_OBJ)
+	$(Q)sh tests/tools/module_layers.sh nm $(CORE_OBJ)
+
 # The README's library example is extracted, compiled against the library and run.
 EXAMPLE := $(BUILD)/readme-example
 $(EXAMPLE).c: README.md
@@ -157,7 +161,7 @@ test-float:
 ## test: build and run every test (double and float builds, CLI), headers, README example
 # The four suites run at once (each is one process at a time); their lines are shown
 # suite by suite when all have ended.
-test: test-headers test-example test-double test-float $(if $(wildcard tests/cli/run.sh),$(CLI))
+test: test-headers test-layers test-example test-double test-float $(if $(wildcard tests/cli/run.sh),$(CLI))
 	@set +e; fail=0; p=0; n=0; \
 	for suite in double float cli readme; do \
 	  log=$(BUILD)/test-$$suite.log; rm -f $$log $$log.rc; \

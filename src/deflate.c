@@ -21,6 +21,28 @@
 #include "ust_internal.h"
 #include "ust_image.h"
 
+/* The zlib wrapper's checksum (RFC 1950 section 8.2), owned here with the wrapper;
+ * image.c also uses it where it frames a zlib stream itself. */
+uint32_t ust_adler32(uint32_t adler, const void *p, size_t n)
+{
+    /* 5552 is the largest block after which s2 cannot overflow 32 bits (RFC 1950 / zlib
+     * NMAX): 255 n (n + 1) / 2 + (n + 1) (65520) < 2^32. */
+    const uint8_t *b = (const uint8_t *)p;
+    uint32_t s1 = adler & 0xFFFFu, s2 = (adler >> 16) & 0xFFFFu;
+    while (n > 0) {
+        size_t k = n < 5552u ? n : 5552u, i;
+        n -= k;
+        for (i = 0; i < k; i++) {
+            s1 += b[i];
+            s2 += s1;
+        }
+        b += k;
+        s1 %= 65521u;
+        s2 %= 65521u;
+    }
+    return (s2 << 16) | s1;
+}
+
 #define DF_WSIZE 32768u
 #define DF_WMASK (DF_WSIZE - 1u)
 #define DF_HBITS 15u

@@ -685,97 +685,6 @@ long ust_iges_surface_largest(const ust_iges *doc)
     return best;
 }
 
-static ust_status base_error(const ust_iges *doc, const ust_iges_entity *e, bool curve,
-                             ust_arena *scratch, ust_diag *diag)
-{
-    usti_iges_raw raw;
-    ust_arena_mark m = ust_arena_save(scratch);
-    ust_status s;
-    s = usti_iges_chain_error(doc, e, true, diag);
-    if (s != UST_OK) {
-        return s;
-    }
-    s = usti_iges_read_bspline(doc, e, curve, &raw, NULL, NULL, diag);
-    ust_arena_restore(scratch, m);
-    if (s == UST_OK) {
-        s = e->status;
-        if (s == UST_ERANGE) {
-            ust_diag_set(diag, s, "the control points are too large: the surface's area "
-                                  "overflows a double");
-        } else {
-            ust_diag_set(diag, s, "the entity cannot be used (%s)", ust_status_str(s));
-        }
-        usti_iges_at(diag, 'D', &doc->lines->sec[USTI_D][e->de - 1u], 1, e->de, e->type);
-    }
-    return s;
-}
-
-/* Checks that converted reals stayed finite (unit scale, transformation, the float
- * build's range); names the first that did not. */
-static ust_status check_finite(const ust_iges *doc, const ust_iges_entity *e,
-                               const ust_real *r, size_t n, const ust_vec3 *p, size_t np,
-                               ust_diag *diag)
-{
-    size_t i;
-    for (i = 0; i < n; i++) {
-        if (!usti_isfinite(r[i])) {
-            ust_diag_set(diag, UST_ERANGE, "knot or weight %lu is beyond the range of ust_real",
-                         (unsigned long)i);
-            usti_iges_at(diag, 'D', &doc->lines->sec[USTI_D][e->de - 1u], 1, e->de, e->type);
-            return UST_ERANGE;
-        }
-    }
-    for (i = 0; i < np; i++) {
-        if (!usti_isfinite(p[i].x) || !usti_isfinite(p[i].y) || !usti_isfinite(p[i].z)) {
-            ust_diag_set(diag, UST_ERANGE,
-                         "control point %lu is beyond the range of ust_real once converted "
-                         "to mm and transformed",
-                         (unsigned long)i);
-            usti_iges_at(diag, 'D', &doc->lines->sec[USTI_D][e->de - 1u], 1, e->de, e->type);
-            return UST_ERANGE;
-        }
-    }
-    return UST_OK;
-}
-
-static bool is_identity(const double *m)
-{
-    return memcmp(m, usti_iges_identity, sizeof usti_iges_identity) == 0;
-}
-
-static void map_point(const double *m, bool apply, double scale, const double *p, ust_vec3 *o)
-{
-    double x = p[0], y = p[1], z = p[2];
-    if (apply) {
-        double tx = m[0] * x + m[1] * y + m[2] * z + m[3];
-        double ty = m[4] * x + m[5] * y + m[6] * z + m[7];
-        double tz = m[8] * x + m[9] * y + m[10] * z + m[11];
-        x = tx;
-        y = ty;
-        z = tz;
-    }
-    if (scale != 1.0) {
-        x *= scale;
-        y *= scale;
-        z *= scale;
-    }
-    o->x = (ust_real)x;
-    o->y = (ust_real)y;
-    o->z = (ust_real)z;
-}
-
-static ust_real *copy_reals(ust_arena *out, const double *src, size_t n)
-{
-    ust_real *d = UST_NEW(out, ust_real, n);
-    size_t i;
-    if (d != NULL) {
-        for (i = 0; i < n; i++) {
-            d[i] = (ust_real)src[i];
-        }
-    }
-    return d;
-}
-
 /* A surface whose base is not an entity 128: built by iges_geom.c in file units, the
  * wrapper's chain applied, then converted to mm. */
 static ust_status geom_get(const ust_iges *doc, const ust_iges_entity *e,
@@ -802,14 +711,14 @@ static ust_status geom_get(const ust_iges *doc, const ust_iges_entity *e,
     n = (size_t)r.count_u * (size_t)r.count_v;
     if (e != base && !(flags & UST_IGES_NO_TRANSFORM)) {
         usti_iges_chain(doc, e->transform, m);
-        if (!is_identity(m)) {
+        if (!usti_iges_is_identity(m)) {
             ust_vec3 *p = (ust_vec3 *)(uintptr_t)r.ctrl;
             for (i = 0; i < n; i++) {
                 double q[3];
                 q[0] = (double)p[i].x;
                 q[1] = (double)p[i].y;
                 q[2] = (double)p[i].z;
-                map_point(m, true, 1.0, q, &p[i]);
+                usti_iges_map_point(m, true, 1.0, q, &p[i]);
             }
         }
     }
@@ -819,7 +728,7 @@ static ust_status geom_get(const ust_iges *doc, const ust_iges_entity *e,
             p[i] = usti_v3_scale(p[i], (ust_real)scale);
         }
     }
-    st = check_finite(doc, e, NULL, 0, r.ctrl, n, diag);
+    st = usti_iges_check_finite(doc, e, NULL, 0, r.ctrl, n, diag);
     if (st != UST_OK) {
         ust_arena_restore(out, mo);
         return st;
@@ -841,13 +750,8 @@ ust_status ust_iges_surface_get_cover(const ust_iges *doc, uint32_t de, unsigned
 {
     const ust_iges_surface_info *inf = ust_iges_surface_find(doc, de);
     const ust_iges_entity *e, *base;
-    ust_arena_mark mo = ust_arena_save(out), ms = ust_arena_save(scratch);
-    usti_iges_raw raw;
     double m[12], mb[12];
     double scale = (flags & UST_IGES_FILE_UNITS) ? 1.0 : doc->global.mm_per_unit;
-    bool apply;
-    size_t ncp, i;
-    ust_nurbs_surface r;
     ust_status st;
     if (inf == NULL) {
         const ust_iges_entity *x = usti_iges_entity(doc, de);
@@ -887,12 +791,7 @@ ust_status ust_iges_surface_get_cover(const ust_iges *doc, uint32_t de, unsigned
         base = e;
     }
     if (base->status != UST_OK) {
-        return base_error(doc, base, false, scratch, diag);
-    }
-    st = usti_iges_read_bspline(doc, base, false, &raw, scratch, NULL, diag);
-    if (st != UST_OK) {
-        ust_arena_restore(scratch, ms);
-        return st;
+        return usti_iges_base_error(doc, base, false, scratch, diag);
     }
     if (flags & UST_IGES_NO_TRANSFORM) {
         memcpy(m, usti_iges_identity, sizeof usti_iges_identity);
@@ -903,62 +802,7 @@ ust_status ust_iges_surface_get_cover(const ust_iges *doc, uint32_t de, unsigned
             usti_iges_mat_mul(mb, m, m);
         }
     }
-    apply = !is_identity(m);
-    ncp = (size_t)raw.count_u * (size_t)raw.count_v;
-    memset(&r, 0, sizeof r);
-    r.degree_u = raw.degree_u;
-    r.degree_v = raw.degree_v;
-    r.count_u = raw.count_u;
-    r.count_v = raw.count_v;
-    r.knots_u = copy_reals(out, raw.knots_u, (size_t)raw.count_u + (size_t)raw.degree_u + 1u);
-    r.knots_v = copy_reals(out, raw.knots_v, (size_t)raw.count_v + (size_t)raw.degree_v + 1u);
-    r.weights = raw.weights_one ? NULL : copy_reals(out, raw.weights, ncp);
-    {
-        ust_vec3 *c = UST_NEW(out, ust_vec3, ncp);
-        if (c != NULL) {
-            for (i = 0; i < ncp; i++) {
-                map_point(m, apply, scale, &raw.xyz[3 * i], &c[i]);
-            }
-        }
-        r.ctrl = c;
-    }
-    if (r.knots_u == NULL || r.knots_v == NULL || (!raw.weights_one && r.weights == NULL) ||
-        r.ctrl == NULL) {
-        ust_arena_restore(scratch, ms);
-        ust_arena_restore(out, mo);
-        return ust_arena_oom(out, diag, "iges");
-    }
-    r.u0 = (ust_real)raw.u0;
-    r.u1 = (ust_real)raw.u1;
-    r.v0 = (ust_real)raw.v0;
-    r.v1 = (ust_real)raw.v1;
-    st = check_finite(doc, base, r.knots_u, (size_t)r.count_u + (size_t)r.degree_u + 1u,
-                      r.ctrl, ncp, diag);
-    if (st == UST_OK) {
-        st = check_finite(doc, base, r.knots_v, (size_t)r.count_v + (size_t)r.degree_v + 1u,
-                          NULL, 0, diag);
-    }
-    if (st == UST_OK && r.weights != NULL) {
-        st = check_finite(doc, base, r.weights, ncp, NULL, 0, diag);
-    }
-    if (st == UST_OK && !(r.u0 < r.u1 && r.v0 < r.v1)) {
-        ust_diag_set(diag, UST_ERANGE, "the parameter range collapses in ust_real");
-        usti_iges_at(diag, 'D', &doc->lines->sec[USTI_D][base->de - 1u], 1, base->de, 128);
-        st = UST_ERANGE;
-    }
-    if (st != UST_OK) {
-        ust_arena_restore(scratch, ms);
-        ust_arena_restore(out, mo);
-        return st;
-    }
-    r.rational = raw.weights_vary;
-    r.closed_u = raw.prop[0] != 0;
-    r.closed_v = raw.prop[1] != 0;
-    r.periodic_u = raw.prop[3] != 0;
-    r.periodic_v = raw.prop[4] != 0;
-    ust_arena_restore(scratch, ms);
-    *s = r;
-    return UST_OK;
+    return usti_iges_nurbs_128(doc, base, m, scale, s, out, scratch, diag);
 }
 
 ust_status ust_iges_surface_maps(const ust_iges *doc, uint32_t de, ust_nurbs_map *mu,
@@ -1007,7 +851,7 @@ ust_status ust_iges_curve_get(const ust_iges *doc, uint32_t de, unsigned flags,
         return UST_EINVAL;
     }
     if (e->status != UST_OK) {
-        return base_error(doc, e, true, scratch, diag);
+        return usti_iges_base_error(doc, e, true, scratch, diag);
     }
     st = usti_iges_read_bspline(doc, e, true, &raw, scratch, NULL, diag);
     if (st != UST_OK) {
@@ -1019,12 +863,14 @@ ust_status ust_iges_curve_get(const ust_iges *doc, uint32_t de, unsigned flags,
     } else {
         usti_iges_chain(doc, e->transform, m);
     }
-    apply = !is_identity(m);
+    apply = !usti_iges_is_identity(m);
     memset(&r, 0, sizeof r);
     r.degree = raw.degree_u;
     r.count = raw.count_u;
-    r.knots = copy_reals(out, raw.knots_u, (size_t)raw.count_u + (size_t)raw.degree_u + 1u);
-    r.weights = raw.weights_one ? NULL : copy_reals(out, raw.weights, (size_t)raw.count_u);
+    r.knots = usti_iges_copy_reals(out, raw.knots_u,
+                                   (size_t)raw.count_u + (size_t)raw.degree_u + 1u);
+    r.weights = raw.weights_one ? NULL
+                                : usti_iges_copy_reals(out, raw.weights, (size_t)raw.count_u);
     cp = UST_NEW(out, ust_vec3, (size_t)raw.count_u);
     if (r.knots == NULL || (!raw.weights_one && r.weights == NULL) || cp == NULL) {
         ust_arena_restore(scratch, ms);
@@ -1032,15 +878,15 @@ ust_status ust_iges_curve_get(const ust_iges *doc, uint32_t de, unsigned flags,
         return ust_arena_oom(out, diag, "iges");
     }
     for (i = 0; i < (size_t)raw.count_u; i++) {
-        map_point(m, apply, scale, &raw.xyz[3 * i], &cp[i]);
+        usti_iges_map_point(m, apply, scale, &raw.xyz[3 * i], &cp[i]);
     }
     r.ctrl = cp;
     r.t0 = (ust_real)raw.u0;
     r.t1 = (ust_real)raw.u1;
-    st = check_finite(doc, e, r.knots, (size_t)r.count + (size_t)r.degree + 1u, cp,
-                      (size_t)r.count, diag);
+    st = usti_iges_check_finite(doc, e, r.knots, (size_t)r.count + (size_t)r.degree + 1u, cp,
+                                (size_t)r.count, diag);
     if (st == UST_OK && r.weights != NULL) {
-        st = check_finite(doc, e, r.weights, (size_t)r.count, NULL, 0, diag);
+        st = usti_iges_check_finite(doc, e, r.weights, (size_t)r.count, NULL, 0, diag);
     }
     if (st != UST_OK) {
         ust_arena_restore(scratch, ms);

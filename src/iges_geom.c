@@ -1166,9 +1166,9 @@ static ust_status build_128(const ust_iges *doc, const ust_iges_entity *e,
                             ust_nurbs_surface *s, geo_info *gi, ust_arena *out,
                             ust_arena *scratch, ust_diag *diag)
 {
-    /* The public getter's path without units and transforms (applied by the caller). */
-    ust_status st = ust_iges_surface_get(doc, e->de, UST_IGES_NO_TRANSFORM | UST_IGES_FILE_UNITS,
-                                         s, out, scratch, diag);
+    /* The public getter's conversion without units and transforms (applied by the
+     * caller). */
+    ust_status st = usti_iges_nurbs_128(doc, e, usti_iges_identity, 1.0, s, out, scratch, diag);
     gi->kind = UST_FACE_NURBS;
     return st; /* fresh arrays in `out`: the caller's transform may write into them */
 }

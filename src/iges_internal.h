@@ -223,6 +223,36 @@ ust_status usti_iges_read_refs(const ust_iges *doc, const ust_iges_entity *e,
                                ust_iges_refs *r, ust_arena *a, usti_iges_build *b,
                                ust_diag *diag);
 
+/* ---- Conversion to ust_real (iges_entity.c) ------------------------------------------- */
+
+/* The error of entity `e` (126 when curve, else 128) whose status is not UST_OK, with
+ * its reason: its chain's, its reading's, or its status named. */
+ust_status usti_iges_base_error(const ust_iges *doc, const ust_iges_entity *e, bool curve,
+                                ust_arena *scratch, ust_diag *diag);
+
+/* Checks that converted reals r[0..n-1] and points p[0..np-1] stayed finite (unit scale,
+ * transformation, the float build's range); names the first that did not. */
+ust_status usti_iges_check_finite(const ust_iges *doc, const ust_iges_entity *e,
+                                  const ust_real *r, size_t n, const ust_vec3 *p, size_t np,
+                                  ust_diag *diag);
+
+/* True if m is exactly usti_iges_identity. */
+bool usti_iges_is_identity(const double *m);
+
+/* *o = scale (m p) (m applied only when `apply`), rounded to ust_real. */
+void usti_iges_map_point(const double *m, bool apply, double scale, const double *p,
+                         ust_vec3 *o);
+
+/* A ust_real copy of src[0..n-1] in `out`, or NULL when out is full. */
+ust_real *usti_iges_copy_reals(ust_arena *out, const double *src, size_t n);
+
+/* Entity 128 `base` as a NURBS in `out`: control points mapped by the 3x4 affine map m
+ * (usti_iges_identity: none) and scaled by `scale`, every converted real checked finite.
+ * Errors: the entity's own, its reading's, UST_ERANGE, UST_ENOMEM (arenas restored). */
+ust_status usti_iges_nurbs_128(const ust_iges *doc, const ust_iges_entity *base,
+                               const double *m, double scale, ust_nurbs_surface *s,
+                               ust_arena *out, ust_arena *scratch, ust_diag *diag);
+
 /* ---- The catalogue (iges_catalog.c) ---------------------------------------------------- */
 
 /* Reads and validates every entity of the types read; fills the surface list. */

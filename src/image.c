@@ -175,26 +175,6 @@ uint32_t ust_crc32(uint32_t crc, const void *p, size_t n)
     return ~crc;
 }
 
-uint32_t ust_adler32(uint32_t adler, const void *p, size_t n)
-{
-    /* 5552 is the largest block after which s2 cannot overflow 32 bits (RFC 1950 / zlib
-     * NMAX): 255 n (n + 1) / 2 + (n + 1) (65520) < 2^32. */
-    const uint8_t *b = (const uint8_t *)p;
-    uint32_t s1 = adler & 0xFFFFu, s2 = (adler >> 16) & 0xFFFFu;
-    while (n > 0) {
-        size_t k = n < 5552u ? n : 5552u, i;
-        n -= k;
-        for (i = 0; i < k; i++) {
-            s1 += b[i];
-            s2 += s1;
-        }
-        b += k;
-        s1 %= 65521u;
-        s2 %= 65521u;
-    }
-    return (s2 << 16) | s1;
-}
-
 /* ---- A small buffered output with running checksums -------------------------------- */
 
 typedef struct enc_out {
