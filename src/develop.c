@@ -217,17 +217,6 @@ static size_t outline(const ust_grid *g, uint32_t w, const ust_vec2 *pos, ust_ve
     return cnt;
 }
 
-static ust_real poly_area(const ust_vec2 *p, size_t n)
-{
-    ust_real a = 0;
-    size_t k;
-    for (k = 0; k < n; k++) {
-        const ust_vec2 *u = &p[k], *v = &p[(k + 1) % n];
-        a += u->x * v->y - u->y * v->x;
-    }
-    return UST_R(0.5) * a;
-}
-
 /* ---- Placement of a robust blank -------------------------------------------------------- */
 
 /* Scales pos to area `want` about the origin, mirrors it when the part is clockwise seen
@@ -402,7 +391,7 @@ static size_t outline_figures(const ust_grid *g, uint32_t welds, const ust_vec2 
     ust_real per = 0;
     ust_vec2 bmin, bmax;
     nout = outline(g, welds, pos, outl, &first_rep);
-    if (poly_area(outl, nout) < 0) {
+    if (usti_poly_area(outl, nout) < 0) {
         size_t k;
         for (k = 0; k < nout / 2; k++) {
             ust_vec2 t = outl[k];

@@ -294,17 +294,6 @@ ust_status ust_face_area(const ust_face *f, ust_real rel_tol, double *area, ust_
 
 /* ---- Loop checks ------------------------------------------------------------------------ */
 
-ust_real usti_face_loop_area(const ust_vec2 *p, uint32_t n)
-{
-    usti_ksum s = {0, 0};
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        const ust_vec2 *a = &p[i], *b = &p[(i + 1u) % n];
-        usti_ksum_add(&s, (a->x - p[0].x) * (b->y - p[0].y) - (b->x - p[0].x) * (a->y - p[0].y));
-    }
-    return s.s * UST_R(0.5);
-}
-
 static void loop_reverse(ust_face_loop *lp)
 {
     ust_vec2 *p = (ust_vec2 *)(uintptr_t)lp->uv;

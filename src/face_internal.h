@@ -45,8 +45,8 @@ ust_status usti_green_segment(usti_green *g, ust_vec2 a, ust_vec2 b, ust_real *I
  * than 1e-9 of the range. */
 bool usti_face_clamp(const ust_nurbs_surface *s, ust_real *u, ust_real *v);
 
-/* The signed area of the closed polygon p[0..n-1] in parameter space (compensated
- * shoelace; positive counter-clockwise). */
-ust_real usti_face_loop_area(const ust_vec2 *p, uint32_t n);
+/* The signed area of a loop's closed polygon p[0..n-1] in parameter space: usti_poly_area
+ * (src/geom.c). */
+#define usti_face_loop_area(p, n) usti_poly_area((p), (n))
 
 #endif /* UST_FACE_INTERNAL_H */

@@ -44,3 +44,15 @@ void usti_bbox2(const ust_vec2 *p, size_t n, ust_vec2 *lo, ust_vec2 *hi)
     *lo = a;
     *hi = b;
 }
+
+/* Measured from p[0], so that a small polygon far from the origin keeps its digits. */
+ust_real usti_poly_area(const ust_vec2 *p, size_t n)
+{
+    usti_ksum s = {0, 0};
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const ust_vec2 *a = &p[i], *b = &p[(i + 1u) % n];
+        usti_ksum_add(&s, (a->x - p[0].x) * (b->y - p[0].y) - (b->x - p[0].x) * (a->y - p[0].y));
+    }
+    return s.s * UST_R(0.5);
+}

@@ -62,17 +62,6 @@ static box2 box_of(const ust_vec2 *p, size_t n)
     return b;
 }
 
-static ust_real poly_area(const ust_vec2 *p, size_t n)
-{
-    usti_ksum k = {0, 0};
-    size_t i;
-    for (i = 0; i < n; i++) {
-        const ust_vec2 *a = &p[i], *b = &p[(i + 1u) % n];
-        usti_ksum_add(&k, a->x * b->y - a->y * b->x);
-    }
-    return k.s / 2;
-}
-
 static ust_real norm_angle(ust_real deg)
 {
     while (deg < 0) {
@@ -740,7 +729,7 @@ ust_status ust_nest(const ust_vec2 *outline, size_t n, ust_real part_area,
         return ust_diag_set(diag, UST_EINVAL, "nest: bridge must be positive and finite, "
                                               "the angle step in (0, 90], shifts > 0");
     }
-    parea = usti_fabs(poly_area(outline, n));
+    parea = usti_fabs(usti_poly_area(outline, n));
     if (!(parea > 0)) {
         return ust_diag_set(diag, UST_EDEGEN, "nest: the outline encloses no area");
     }

@@ -147,6 +147,10 @@ bool usti_bbox(const ust_vec3 *p, size_t n, ust_vec3 *lo, ust_vec3 *hi);
 /* Bounding box of the plane points p[0..n-1] (n >= 1; all finite: blanks, outlines). */
 void usti_bbox2(const ust_vec2 *p, size_t n, ust_vec2 *lo, ust_vec2 *hi);
 
+/* The signed area of the closed polygon p[0..n-1] (compensated shoelace; positive
+ * counter-clockwise; 0 for n < 3). src/geom.c. */
+ust_real usti_poly_area(const ust_vec2 *p, size_t n);
+
 /* ---- Poison: any use of these in a core file is a hard compile error --------------- */
 #if defined(__GNUC__)
 #pragma GCC poison malloc calloc realloc free printf fprintf sprintf snprintf puts fopen
