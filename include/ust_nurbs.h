@@ -239,6 +239,10 @@ UST_API ust_status ust_nurbs_normal(const ust_nurbs_surface *s, ust_real u, ust_
  * the surface (corners of clamped surfaces). Time O(count_u count_v); no memory. */
 UST_API void ust_nurbs_ctrl_bbox(const ust_nurbs_surface *s, ust_vec3 *lo, ust_vec3 *hi);
 
+/* True if the n weights w[0..n-1] are not all equal (w NULL: none, false). All-equal
+ * weights cancel, so the spline they weigh is polynomial. Time O(n); no memory. */
+UST_API bool ust_nurbs_weights_vary(const ust_real *w, size_t n);
+
 /* The true area of S over [u0,u1] x [v0,v1]: the integral of |S_u x S_v|, by 8 x 8-point
  * Gauss-Legendre quadrature on each knot-span cell, each cell halved (in u or in v,
  * whichever changes the value more) until two halves agree with the whole within its

@@ -33,20 +33,6 @@ static size_t view_points(const spline_view *v)
     return n;
 }
 
-static bool view_rational(const spline_view *v)
-{
-    size_t k, nc = view_points(v);
-    if (v->weights == NULL) {
-        return false;
-    }
-    for (k = 1; k < nc; k++) {
-        if (v->weights[k] != v->weights[0]) {
-            return true;
-        }
-    }
-    return false;
-}
-
 static size_t view_len(const spline_view *v)
 {
     size_t len = 3 * (size_t)v->nv + 2;
@@ -54,14 +40,14 @@ static size_t view_len(const spline_view *v)
     for (d = 0; d < v->nv; d++) {
         len += (size_t)v->count[d] + (size_t)v->degree[d] + 1;
     }
-    return len + (view_rational(v) ? 4 : 3) * view_points(v);
+    return len + (ust_nurbs_weights_vary(v->weights, view_points(v)) ? 4 : 3) * view_points(v);
 }
 
 static ust_status view_export(const spline_view *v, double *c, size_t cap, size_t *len,
                               ust_diag *diag)
 {
     size_t need = view_len(v), k = 0, i, nc = view_points(v);
-    bool rat = view_rational(v);
+    bool rat = ust_nurbs_weights_vary(v->weights, view_points(v));
     int d, j;
     if (c == NULL || cap < need) {
         return ust_diag_set(diag, UST_ENOMEM, "C array: needs %zu doubles, room for %zu",
@@ -310,20 +296,6 @@ fail:
     return st;
 }
 
-static bool weights_differ(const ust_real *w, size_t n)
-{
-    size_t k;
-    if (w == NULL) {
-        return false;
-    }
-    for (k = 1; k < n; k++) {
-        if (w[k] != w[0]) {
-            return true;
-        }
-    }
-    return false;
-}
-
 /* ---- Surfaces ----------------------------------------------------------------------- */
 
 static void surface_view(const ust_nurbs_surface *s, spline_view *v)
@@ -398,7 +370,7 @@ ust_status ust_nurbs_from_carray(const double *c, size_t len, ust_nurbs_surface 
     res.knots_v = knots[1];
     res.ctrl = ctrl;
     res.weights = w;
-    res.rational = weights_differ(w, h.points);
+    res.rational = ust_nurbs_weights_vary(w, h.points);
     res.u0 = knots[0][res.degree_u];
     res.u1 = knots[0][res.count_u];
     res.v0 = knots[1][res.degree_v];
@@ -487,7 +459,7 @@ ust_status ust_hyperpatch_from_carray(const double *c, size_t len, ust_hyperpatc
     }
     res.ctrl = ctrl;
     res.weights = w;
-    res.rational = weights_differ(w, h.points);
+    res.rational = ust_nurbs_weights_vary(w, h.points);
     if ((st = ust_hyperpatch_validate(&res, diag)) != UST_OK) {
         ust_arena_restore(out, mo);
         return st;

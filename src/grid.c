@@ -228,20 +228,6 @@ static hvec weigh_column(const ust_nurbs_surface *s, int su, int jj, const ust_r
     return h;
 }
 
-static bool weights_differ(const ust_nurbs_surface *s)
-{
-    size_t k, nc = (size_t)s->count_u * (size_t)s->count_v;
-    if (s->weights == NULL) {
-        return false;
-    }
-    for (k = 1; k < nc; k++) {
-        if (s->weights[k] != s->weights[0]) {
-            return true;
-        }
-    }
-    return false;
-}
-
 /* Along an edge that collapses within the weld tolerance (only approximately, in CAD data,
  * where the residual S_v of a pole row is noise in a random direction) the normal is the
  * limit across the edge: recomputed with the vanishing derivative forced. O(m + n). */
@@ -325,7 +311,7 @@ ust_status ust_grid_tessellate(const ust_nurbs_surface *s, uint32_t m, uint32_t 
     p = s->degree_u;
     q = s->degree_v;
     cv = s->count_v;
-    rational = weights_differ(s);
+    rational = ust_nurbs_weights_vary(s->weights, (size_t)s->count_u * (size_t)s->count_v);
     mo = ust_arena_save(out);
     ms = ust_arena_save(scratch);
     memset(&res, 0, sizeof res);

@@ -140,21 +140,6 @@ ust_status ust_hyperpatch_point(const ust_hyperpatch *h, ust_real u, ust_real v,
 
 /* ---- The forming hyperpatch of a surface (appendix B) ------------------------------- */
 
-/* True if the surface has weights that are not all equal (all-equal weights cancel). */
-static bool has_weights(const ust_nurbs_surface *s)
-{
-    size_t k, nc = (size_t)s->count_u * (size_t)s->count_v;
-    if (s->weights == NULL) {
-        return false;
-    }
-    for (k = 1; k < nc; k++) {
-        if (s->weights[k] != s->weights[0]) {
-            return true;
-        }
-    }
-    return false;
-}
-
 const ust_real usti_hyperpatch_w_knots[6] = {UST_R(0.0), UST_R(0.0), UST_R(0.0),
                                              UST_R(1.0), UST_R(1.0), UST_R(1.0)};
 
@@ -172,11 +157,14 @@ size_t usti_hyperpatch_out_size(int cu, int cv, int nku, int nkv, bool rational)
 
 size_t ust_hyperpatch_forming_out_size(const ust_nurbs_surface *s)
 {
+    size_t nc;
     if (ust_nurbs_validate(s, NULL) != UST_OK) {
         return 0;
     }
+    nc = (size_t)s->count_u * (size_t)s->count_v;
     return usti_hyperpatch_out_size(s->count_u, s->count_v, s->count_u + s->degree_u + 1,
-                       s->count_v + s->degree_v + 1, has_weights(s));
+                                    s->count_v + s->degree_v + 1,
+                                    ust_nurbs_weights_vary(s->weights, nc));
 }
 
 /* Greville abscissa of control point i: the mean of knots[i+1..i+degree]. */
@@ -227,7 +215,7 @@ ust_status ust_hyperpatch_forming(const ust_nurbs_surface *s, const ust_vec3 *bo
     } else {
         ust_nurbs_ctrl_bbox(s, &lo, &hi);
     }
-    rational = has_weights(s);
+    rational = ust_nurbs_weights_vary(s->weights, (size_t)s->count_u * (size_t)s->count_v);
     mo = ust_arena_save(out);
     ku = usti_hyperpatch_copy_reals(out, s->knots_u, (size_t)(cu + s->degree_u + 1));
     kv = usti_hyperpatch_copy_reals(out, s->knots_v, (size_t)(cv + s->degree_v + 1));

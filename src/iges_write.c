@@ -221,20 +221,6 @@ typedef struct went {
     size_t nints;
 } went;
 
-static bool weights_vary(const ust_nurbs_surface *s)
-{
-    size_t i, n = (size_t)s->count_u * (size_t)s->count_v;
-    if (s->weights == NULL) {
-        return false;
-    }
-    for (i = 1; i < n; i++) {
-        if (s->weights[i] != s->weights[0]) {
-            return true;
-        }
-    }
-    return false;
-}
-
 static void emit_surface(wr *w, const ust_nurbs_surface *s, char pd, char rd)
 {
     size_t i, nku = (size_t)s->count_u + (size_t)s->degree_u + 1u;
@@ -247,7 +233,7 @@ static void emit_surface(wr *w, const ust_nurbs_surface *s, char pd, char rd)
     tok_int(w, s->degree_v, pd);
     tok_int(w, s->closed_u ? 1 : 0, pd);
     tok_int(w, s->closed_v ? 1 : 0, pd);
-    tok_int(w, weights_vary(s) ? 0 : 1, pd);
+    tok_int(w, ust_nurbs_weights_vary(s->weights, ncp) ? 0 : 1, pd);
     tok_int(w, s->periodic_u ? 1 : 0, pd);
     tok_int(w, s->periodic_v ? 1 : 0, pd);
     for (i = 0; i < nku && w->st == UST_OK; i++) {

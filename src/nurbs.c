@@ -422,6 +422,20 @@ static void points_bbox(const ust_vec3 *pts, size_t nc, ust_vec3 *lo, ust_vec3 *
     *hi = b;
 }
 
+bool ust_nurbs_weights_vary(const ust_real *w, size_t n)
+{
+    size_t k;
+    if (w == NULL) {
+        return false;
+    }
+    for (k = 1; k < n; k++) {
+        if (w[k] != w[0]) {
+            return true;
+        }
+    }
+    return false;
+}
+
 void ust_nurbs_ctrl_bbox(const ust_nurbs_surface *s, ust_vec3 *lo, ust_vec3 *hi)
 {
     points_bbox(s->ctrl, (size_t)s->count_u * (size_t)s->count_v, lo, hi);

@@ -531,3 +531,20 @@ void test_nurbs_ctrl_bbox_contains_surface(ustt *t)
         }
     }
 }
+
+/* The one "is it rational" test of the core: NULL and all-equal weights are polynomial,
+ * one differing weight anywhere (first, middle, last) is not. */
+void test_nurbs_weights_vary(ustt *t)
+{
+    ust_real w[5] = {UST_R(2.0), UST_R(2.0), UST_R(2.0), UST_R(2.0), UST_R(2.0)};
+    size_t k;
+    CHECK(!ust_nurbs_weights_vary(NULL, 5));
+    CHECK(!ust_nurbs_weights_vary(w, 5));
+    CHECK(!ust_nurbs_weights_vary(w, 0));
+    for (k = 0; k < 5; k++) {
+        w[k] = UST_R(0.5);
+        CHECK(ust_nurbs_weights_vary(w, 5));
+        CHECK(!ust_nurbs_weights_vary(w + k, 1));
+        w[k] = UST_R(2.0);
+    }
+}
