@@ -49,6 +49,54 @@ static inline size_t ust_grid_triangle_count(const ust_grid *g)
     return (g->m < 2 || g->n < 2) ? 0 : 2 * (size_t)(g->m - 1) * (g->n - 1);
 }
 
+/* The representative of vertex (i, j) of an m x n grid once the welds `w` (UST_GRID_*
+ * flags; the grid's own flags, or the subset a stage welds) are applied: the copy with
+ * the smallest index of the point (i, j) is. A seam's last row (column) is its first; a
+ * collapsed row or column is one point, and collapsed lines that meet at a corner (or
+ * face each other across a seam) are the same point. So every copy of one point has the
+ * same representative and ust_grid_rep of a representative is itself, for every flag
+ * set a surface can have (a seam beside one pole makes both sides poles). The one owner
+ * of "which grid vertices are one point" once the flags are known. O(1). */
+static inline size_t ust_grid_rep(uint32_t w, uint32_t m, uint32_t n, uint32_t i, uint32_t j)
+{
+    /* Line bits: 1 row 0, 2 row m-1, 4 column 0, 8 column n-1 (the flags' own order). */
+    uint32_t lines = 0, grown;
+    if ((w & UST_GRID_SEAM_U) != 0 && i == m - 1) {
+        i = 0;
+    }
+    if ((w & UST_GRID_SEAM_V) != 0 && j == n - 1) {
+        j = 0;
+    }
+    lines |= i == 0 ? 1u : 0u;
+    lines |= i == m - 1 ? 2u : 0u;
+    lines |= j == 0 ? 4u : 0u;
+    lines |= j == n - 1 ? 8u : 0u;
+    lines &= w;
+    if (lines == 0) {
+        return (size_t)i * n + j;
+    }
+    do {
+        grown = lines;
+        if ((lines & 3u) != 0) { /* a row-pole meets the column-poles at its ends */
+            lines |= w & 12u;
+        }
+        if ((lines & 12u) != 0) {
+            lines |= w & 3u;
+        }
+        if ((w & UST_GRID_SEAM_U) != 0 && (lines & 3u) != 0) {
+            lines |= w & 3u;
+        }
+        if ((w & UST_GRID_SEAM_V) != 0 && (lines & 12u) != 0) {
+            lines |= w & 12u;
+        }
+    } while (lines != grown);
+    if ((lines & 5u) != 0) {
+        return 0; /* row 0 or column 0 holds vertex (0, 0) */
+    }
+    return (lines & 8u) != 0 ? (size_t)n - 1 : (size_t)(m - 1) * n;
+}
+
+
 /* Stores the vertex indices of triangle `t` (0 <= t < ust_grid_triangle_count) in v[3],
  * counter-clockwise in parameter space. */
 static inline void ust_grid_triangle(const ust_grid *g, size_t t, size_t v[3])

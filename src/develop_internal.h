@@ -59,32 +59,8 @@ ust_status usti_develop_frame(ust_vec3 d, usti_frame *f, ust_diag *diag);
  * in place of a sort; hist: 256 words). */
 ust_real usti_develop_p99(const float *err, size_t n, uint32_t *hist);
 
-/* The representative of grid vertex (i, j) once the welds `w` (UST_GRID_* bits that are
- * welded) are applied: a seam's second column (row) maps to its first, a collapsed row
- * (column) to its first vertex. Every copy of a welded vertex has the same representative,
- * which is the copy with the smallest index. */
-static inline size_t usti_dev_rep(uint32_t w, uint32_t m, uint32_t n, uint32_t i, uint32_t j)
-{
-    if ((w & UST_GRID_SEAM_V) != 0 && j == n - 1) {
-        j = 0;
-    }
-    if ((w & UST_GRID_SEAM_U) != 0 && i == m - 1) {
-        i = 0;
-    }
-    if ((w & UST_GRID_COLLAPSED_U0) != 0 && i == 0) {
-        j = 0;
-    }
-    if ((w & UST_GRID_COLLAPSED_U1) != 0 && i == m - 1) {
-        j = 0;
-    }
-    if ((w & UST_GRID_COLLAPSED_V0) != 0 && j == 0) {
-        i = 0;
-    }
-    if ((w & UST_GRID_COLLAPSED_V1) != 0 && j == n - 1) {
-        i = 0;
-    }
-    return (size_t)i * n + j;
-}
+/* The representative of grid vertex (i, j) once the welds `w` are applied: ust_grid_rep. */
+#define usti_dev_rep(w, m, n, i, j) ust_grid_rep((w), (m), (n), (i), (j))
 
 /* Start points of the robust method (src/develop_start.c; thesis 3.4, 5.1): the plateau at the top and every
  * peak or plateau within o->peak_tol of it. Each start is the vertex deepest inside its

@@ -224,41 +224,6 @@ void ust_strain_tri_centroid(const ust_grid *g, size_t t, ust_real *u, ust_real 
     *v = g->v0 + (g->v1 - g->v0) * cj / (ust_real)(g->n - 1);
 }
 
-/* The vertex that stands for (i, j) when several grid vertices are one point of the
- * surface: seam partners and the vertices of a collapsed row or column. Applied until it
- * no longer changes, so the result is a fixed point (rep(rep(k)) == rep(k)). */
-static size_t vertex_rep(const ust_grid *g, uint32_t i, uint32_t j)
-{
-    uint32_t f = g->flags, pi, pj;
-    int k;
-    for (k = 0; k < 4; k++) {
-        pi = i;
-        pj = j;
-        if ((f & UST_GRID_SEAM_U) != 0 && i == g->m - 1) {
-            i = 0;
-        }
-        if ((f & UST_GRID_SEAM_V) != 0 && j == g->n - 1) {
-            j = 0;
-        }
-        if ((f & UST_GRID_COLLAPSED_U0) != 0 && i == 0) {
-            j = 0;
-        }
-        if ((f & UST_GRID_COLLAPSED_U1) != 0 && i == g->m - 1) {
-            j = 0;
-        }
-        if ((f & UST_GRID_COLLAPSED_V0) != 0 && j == 0) {
-            i = 0;
-        }
-        if ((f & UST_GRID_COLLAPSED_V1) != 0 && j == g->n - 1) {
-            i = 0;
-        }
-        if (pi == i && pj == j) {
-            break;
-        }
-    }
-    return (size_t)i * g->n + j;
-}
-
 /* Where the triangles of a strain computation come from: a grid (implicit triangles,
  * seam and pole partners sharing one vertex average) or a mesh (explicit triangles,
  * vertices as they are). One loop (strain_run) serves both. */
@@ -279,7 +244,8 @@ static size_t src_rep(const strain_src *s, size_t vid)
     if (s->g == NULL) {
         return vid;
     }
-    return vertex_rep(s->g, (uint32_t)(vid / s->g->n), (uint32_t)(vid % s->g->n));
+    return ust_grid_rep(s->g->flags, s->g->m, s->g->n, (uint32_t)(vid / s->g->n),
+                        (uint32_t)(vid % s->g->n));
 }
 
 bool ust_strain_tri_locate(const ust_strain_field *f, size_t t, ust_real *u, ust_real *v,

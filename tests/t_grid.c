@@ -402,3 +402,44 @@ void test_grid_approximate_pole(ustt *t)
         CHECK_NEAR(g.nrm[j].z, 1.0, 1e-6);
     }
 }
+
+/* ust_grid_rep, for every combination of the six weld flags on a 4 x 5 grid: a fixed
+ * point, never a larger index, and every vertex of a welded line has the representative
+ * of the line's first vertex (the corner where a collapsed row meets a collapsed column
+ * included: both lines are then one point). */
+void test_grid_rep_fixed_point_every_flag_set(ustt *t)
+{
+    const uint32_t m = 4, n = 5;
+    uint32_t w, i, j;
+    for (w = 0; w < 64; w++) {
+        uint32_t pu = w & (UST_GRID_COLLAPSED_U0 | UST_GRID_COLLAPSED_U1);
+        uint32_t pv = w & (UST_GRID_COLLAPSED_V0 | UST_GRID_COLLAPSED_V1);
+        /* A seam joins its two sides: one of them a pole makes both poles, so a flag set
+         * with a seam and one pole beside it cannot come from a surface. */
+        if (((w & UST_GRID_SEAM_U) != 0 && pu != 0 && pu != 3u) ||
+            ((w & UST_GRID_SEAM_V) != 0 && pv != 0 && pv != 12u)) {
+            continue;
+        }
+        for (i = 0; i < m; i++) {
+            for (j = 0; j < n; j++) {
+                size_t r = ust_grid_rep(w, m, n, i, j);
+                CHECK(r <= (size_t)i * n + j);
+                CHECK(ust_grid_rep(w, m, n, (uint32_t)(r / n), (uint32_t)(r % n)) == r);
+                if ((w & UST_GRID_COLLAPSED_U0) != 0 && i == 0) {
+                    CHECK(r == ust_grid_rep(w, m, n, 0, 0));
+                }
+                if ((w & UST_GRID_COLLAPSED_V1) != 0 && j == n - 1) {
+                    CHECK(r == ust_grid_rep(w, m, n, 0, n - 1));
+                }
+                if ((w & UST_GRID_SEAM_U) != 0 && i == m - 1) {
+                    CHECK(r == ust_grid_rep(w, m, n, 0, j));
+                }
+            }
+        }
+    }
+    /* The corner case the one-pass rule got wrong: a pole row meeting a pole column. */
+    w = UST_GRID_COLLAPSED_U0 | UST_GRID_COLLAPSED_V1;
+    for (i = 0; i < m; i++) {
+        CHECK(ust_grid_rep(w, m, n, i, n - 1) == 0);
+    }
+}
