@@ -113,8 +113,11 @@ typedef struct ust_face {
  * grid of about n / 4 cells over the loops (each pair tested once, in the first cell
  * both cover; a segment covering more than 16 cells is tested against all).
  * Memory: scratch, about 40 bytes per loop point (up to 90 when segments span many
- * cells), restored; UST_ENOMEM when it lacks them. Time: O(n + pairs sharing a cell +
- * long segments x n) for n points: O(n) for loops of even spacing.
+ * cells), restored; UST_ENOMEM when it lacks them (the 4 reals per loop of the nesting
+ * test's bounding boxes are optional: without them the test takes the slow way).
+ * Time: O(n + pairs sharing a cell + long segments x n) for n points: O(n) for loops of
+ * even spacing, plus the nesting test: for each hole, a winding sum over the outer loop
+ * and over each hole whose bounding box holds its first point.
  */
 UST_API ust_status ust_face_loops_check(ust_face *f, ust_arena *scratch, ust_diag *why);
 

@@ -198,7 +198,8 @@ UST_API uint32_t ust_step_child(const ust_step *doc, uint32_t k);
 UST_API uint32_t ust_step_next(const ust_step *doc, uint32_t k);
 
 /* Child `i` of LIST value `k`, or UST_STEP_NONE if `k` is not a list or has fewer
- * children. Time: O(i). */
+ * children. Time: O(1) when every child is a single value (a list of references or
+ * numbers), O(i) otherwise. */
 UST_API uint32_t ust_step_item(const ust_step *doc, uint32_t k, uint32_t i);
 
 /* The decoded UTF-8 text of STRING value `k` (NUL-terminated), "" for another kind. */

@@ -537,6 +537,7 @@ ust_status ust_face_loops_check(ust_face *f, ust_arena *scratch, ust_diag *why)
     uint32_t l, i, total = 0, k, j;
     ust_arena_mark m = ust_arena_save(scratch);
     uint32_t *loop_of, *base;
+    ust_real *box;
     ust_status st = UST_OK;
     if (f->loop_count == 0 || loops == NULL) {
         return ust_diag_set(why, UST_EDEGEN, "the face has no loop");
@@ -583,17 +584,41 @@ ust_status ust_face_loops_check(ust_face *f, ust_arena *scratch, ust_diag *why)
         return st;
     }
     ust_arena_restore(scratch, m);
-    for (l = 1; l < f->loop_count; l++) {
-        if (winding(loops[0].uv, loops[0].count, &loops[l].uv[0]) == 0) {
-            return ust_diag_set(why, UST_EINVAL, "hole %u lies outside the outer loop",
-                                (unsigned)l);
-        }
-        for (j = 1; j < f->loop_count; j++) {
-            if (j != l && winding(loops[j].uv, loops[j].count, &loops[l].uv[0]) != 0) {
-                return ust_diag_set(why, UST_EINVAL, "hole %u lies inside hole %u",
-                                    (unsigned)l, (unsigned)j);
+    /* Nesting: the loops do not cross (above), so one point of each hole decides. A point
+     * outside a hole's bounding box has winding 0 in it: the boxes spare the quadratic
+     * count of full winding sums on faces with many holes (a perforated plate). */
+    box = f->loop_count > 2 ? UST_NEW(scratch, ust_real, 4u * f->loop_count) : NULL;
+    if (box != NULL) {
+        for (l = 0; l < f->loop_count; l++) {
+            ust_real *b = &box[4u * l];
+            b[0] = b[2] = loops[l].uv[0].x;
+            b[1] = b[3] = loops[l].uv[0].y;
+            for (i = 1; i < loops[l].count; i++) {
+                b[0] = usti_min(b[0], loops[l].uv[i].x);
+                b[1] = usti_min(b[1], loops[l].uv[i].y);
+                b[2] = usti_max(b[2], loops[l].uv[i].x);
+                b[3] = usti_max(b[3], loops[l].uv[i].y);
             }
         }
     }
-    return UST_OK;
+    for (l = 1; l < f->loop_count && st == UST_OK; l++) {
+        const ust_vec2 *q = &loops[l].uv[0];
+        if (winding(loops[0].uv, loops[0].count, q) == 0) {
+            st = ust_diag_set(why, UST_EINVAL, "hole %u lies outside the outer loop",
+                              (unsigned)l);
+        }
+        for (j = 1; j < f->loop_count && st == UST_OK; j++) {
+            const ust_real *b = box != NULL ? &box[4u * j] : NULL;
+            if (j == l || (b != NULL && (q->x < b[0] || q->y < b[1] || q->x > b[2] ||
+                                         q->y > b[3]))) {
+                continue;
+            }
+            if (winding(loops[j].uv, loops[j].count, q) != 0) {
+                st = ust_diag_set(why, UST_EINVAL, "hole %u lies inside hole %u",
+                                  (unsigned)l, (unsigned)j);
+            }
+        }
+    }
+    ust_arena_restore(scratch, m);
+    return st;
 }

@@ -69,6 +69,7 @@ typedef struct walker {
     ust_vec3 *pts;         /* scratch: points of the face being built */
     uint32_t *seg_first;
     uint32_t solids, shells, placed;
+    double radius;         /* the cylinder radius of the analytic face just built (mm) */
     ust_status fatal;
     ust_diag *diag;
 } walker;
@@ -721,11 +722,25 @@ static uint32_t sample_edge(const ust_step *doc, uint32_t ci, const double a[3],
             n = UST_STEP_EDGE_POINTS_MAX;
         }
         if (pts != NULL) {
+            /* the angle steps by a rotation, restarted from cos and sin every 16 points
+             * (the rounding of the recurrence stays within a few ulps) */
+            double dth = (sense ? 1 : -1) * sweep / (double)n, cd = 1, sd = 0, cs = 1, sn = 0;
+            cd = (double)usti_cos((ust_real)dth);
+            sd = (double)usti_sin((ust_real)dth);
             for (k = 0; k < n; k++) {
-                double th = a0 + (sense ? 1 : -1) * sweep * (double)k / (double)n, lp[3];
+                double lp[3];
                 ust_vec3 q;
-                lp[0] = r1 * (double)usti_cos((ust_real)th);
-                lp[1] = r2 * (double)usti_sin((ust_real)th);
+                if (k % 16u == 0) {
+                    double th = a0 + (sense ? 1 : -1) * sweep * (double)k / (double)n;
+                    cs = (double)usti_cos((ust_real)th);
+                    sn = (double)usti_sin((ust_real)th);
+                } else {
+                    double c2 = cs * cd - sn * sd;
+                    sn = sn * cd + cs * sd;
+                    cs = c2;
+                }
+                lp[0] = r1 * cs;
+                lp[1] = r2 * sn;
                 lp[2] = 0;
                 q = xf_point(&f, lp);
                 pts[k][0] = q.x;
@@ -1867,6 +1882,88 @@ static ust_status analytic_face(walker *w, ust_face *f, uint32_t si, const xf *t
     }
     f->max_projection_mm = dev;
     f->flags |= UST_FACE_PROJECTED;
+    w->radius = f->kind == UST_FACE_CYLINDER ? r1 : 0;
+    return UST_OK;
+}
+
+/* ---- Areas of plane and cylinder faces ------------------------------------------------ */
+
+/* The area of a plane or cylinder face inside its loops as the polylines they are, the
+ * same integral as ust_face_area() (Green's theorem, the closed integral of F dv with
+ * F(u, v) the integral of |S_u x S_v| from u0) but in closed form where the exact NURBS
+ * forms of ust_nurbs_make_plane / _cylinder allow it: a plane is affine in (u, v), so
+ * |S_u x S_v| is one constant J and the area J times the loops' signed polygon area; a
+ * cylinder is theta(u) around (the rational arc's angle, ust_nurbs_arc_angle) and
+ * affine along, so F = r c theta(u) (c = |S_v|, constant) and each segment's share a 1D
+ * integral of the angle alone, 15 angle evaluations where the general path takes 15 x 15
+ * surface evaluations with derivatives. Loops oriented (ust_face_loops_check). */
+typedef struct cyl_seg {
+    ust_real a0, a1;
+    ust_vec2 a, d;
+} cyl_seg;
+
+static ust_status cyl_theta(void *ctx, ust_real s, ust_real *value)
+{
+    const cyl_seg *c = (const cyl_seg *)ctx;
+    *value = ust_nurbs_arc_angle(c->a0, c->a1, c->a.x + s * c->d.x);
+    return UST_OK;
+}
+
+static ust_status plane_cyl_area(const ust_face *f, double r, double *area, ust_diag *diag)
+{
+    const ust_nurbs_surface *sf = &f->surface;
+    ust_real um = (sf->knots_u[sf->degree_u] + sf->knots_u[sf->count_u]) / 2;
+    ust_real vm = (sf->knots_v[sf->degree_v] + sf->knots_v[sf->count_v]) / 2;
+    ust_nurbs_derivs d;
+    usti_ksum sum = {0, 0};
+    ust_real err = 0, scale;
+    uint32_t l, i;
+    cyl_seg c;
+    ust_status st = ust_nurbs_eval(sf, um, vm, 1, &d);
+    if (st != UST_OK) {
+        return ust_diag_set(diag, st, "face %u: the surface cannot be evaluated",
+                            (unsigned)f->id);
+    }
+    c.a0 = sf->knots_u[sf->degree_u];
+    c.a1 = sf->knots_u[sf->count_u];
+    if (f->kind == UST_FACE_PLANE) {
+        scale = usti_v3_len(usti_v3_cross(d.su, d.sv));
+        for (l = 0; l < f->loop_count; l++) {
+            usti_ksum_add(&sum, usti_face_loop_area(f->loops[l].uv, f->loops[l].count));
+        }
+    } else {
+        scale = (ust_real)r * usti_v3_len(d.sv);
+        for (l = 0; l < f->loop_count; l++) {
+            const ust_face_loop *lp = &f->loops[l];
+            for (i = 0; i < lp->count; i++) {
+                ust_vec2 a = lp->uv[i], b = lp->uv[(i + 1u) % lp->count];
+                ust_real I;
+                if (a.y == b.y) {
+                    continue;
+                }
+                c.a = a;
+                c.d.x = b.x - a.x;
+                c.d.y = b.y - a.y;
+                st = usti_gk15(cyl_theta, &c, 0, 1, (ust_real)UST_FACE_AREA_REL,
+                               (ust_real)UST_FACE_AREA_REL * UST_R(1e-3), 16, &I, &err);
+                if (st != UST_OK) {
+                    return ust_diag_set(diag, st, "face %u: the area integral failed (%s)",
+                                        (unsigned)f->id, ust_status_str(st));
+                }
+                usti_ksum_add(&sum, I * c.d.y);
+            }
+        }
+    }
+    sum.s *= scale;
+    if (!usti_isfinite(sum.s)) {
+        return ust_diag_set(diag, UST_ERANGE, "face %u: the area is not finite",
+                            (unsigned)f->id);
+    }
+    if (err * scale > UST_R(1e-6) * usti_fabs(sum.s) + scale * UST_R(1e-12)) {
+        return ust_diag_set(diag, UST_ENOCONV, "face %u: the area integral did not converge",
+                            (unsigned)f->id);
+    }
+    *area = (double)sum.s;
     return UST_OK;
 }
 
@@ -2346,6 +2443,7 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                 }
                 st = project_loops(w, f, mp, uv, np);
             } else {
+                w->radius = 0;
                 st = analytic_face(w, f, si, t, s, mp, &uv, &loops, &nloops, loop_outer, &reason);
             }
             if (w->fatal != UST_OK) {
@@ -2387,7 +2485,12 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                 face_fail(f, st, fd.msg, f->id);
                 goto done;
             }
-            if ((st = ust_face_area(f, 0, &area, &fd)) != UST_OK) {
+            if (f->kind == UST_FACE_PLANE || (f->kind == UST_FACE_CYLINDER && w->radius > 0)) {
+                st = plane_cyl_area(f, w->radius, &area, &fd);
+            } else {
+                st = ust_face_area(f, 0, &area, &fd);
+            }
+            if (st != UST_OK) {
                 face_fail(f, st, fd.msg, f->id);
                 goto done;
             }

@@ -1257,6 +1257,9 @@ uint32_t ust_step_item(const ust_step *doc, uint32_t k, uint32_t i)
         i >= doc->values[k].n) {
         return UST_STEP_NONE;
     }
+    if (doc->values[k].v.u.a == doc->values[k].n + 1u) {
+        return k + 1u + i; /* every child a single value (references, numbers): direct */
+    }
     c = k + 1;
     while (i-- > 0) {
         c = ust_step_next(doc, c);

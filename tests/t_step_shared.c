@@ -6,6 +6,12 @@
 #include "test.h"
 #include "unstamp.h"
 
+#ifdef UST_REAL_FLOAT
+#define AREA_FORM_TOL 1e-4 /* the closed-form plane and cylinder areas against the integral */
+#else
+#define AREA_FORM_TOL 1e-9
+#endif
+
 typedef struct shared_step {
     const char *name;
     unsigned faces;      /* distinct ADVANCED_FACEs, as ../shared/step/README.md counts */
@@ -109,6 +115,15 @@ void test_step_shared_every_file(ustt *t)
                 CHECK_MSG(fc->trimmed_area_mm2 > 0, f->name);
                 CHECK_MSG(fc->loop_count > 0, f->name);
                 CHECK_MSG(fc->max_projection_mm >= 0 && fc->max_projection_mm < 0.01, f->name);
+                if ((fc->kind == UST_FACE_PLANE || fc->kind == UST_FACE_CYLINDER) &&
+                    (i % 8u == 0 || m.face_count < 200)) {
+                    /* the closed form of the reader against the general Green integral */
+                    double a = -1;
+                    if (ust_face_area(fc, 0, &a, NULL) == UST_OK) {
+                        double e = a - fc->trimmed_area_mm2;
+                        CHECK_MSG((e < 0 ? -e : e) <= AREA_FORM_TOL * a, f->name);
+                    }
+                }
             } else {
                 CHECK_MSG(fc->reason[0] != '\0', f->name); /* unusable, with a reason */
             }
