@@ -223,6 +223,27 @@ UST_API ust_status ust_nurbs_surface_copy(const ust_nurbs_surface *s, ust_real s
                                           ust_nurbs_surface *r, ust_arena *out,
                                           ust_diag *diag);
 
+/* The offset surface S(u, v) + d N(u, v) of `base` (N the unit normal of ust_nurbs_normal,
+ * along S_u x S_v, its limit at a degenerate point), approximated as a bilinear grid of
+ * samples (degree 1 x 1, uniform knots over base's ranges): 17 x 17 samples first, each
+ * direction's count doubled until the odd samples lie within `tol` (model units) of the
+ * interpolation of the even ones (along u, along v, and bilinear at the cells' centres),
+ * at most `grid_max` (>= 17) samples per direction. The
+ * worst of those deviations of the accepted grid goes to *deviation (may be NULL).
+ * Returns UST_OK; UST_EINVAL for bad parameters; UST_EDEGEN when base has no normal at a
+ * sample (a singular normal: the offset is undefined there) or, with `refuse_folds`,
+ * when the offset folds over (a grid cell turns against the orientation of the base's
+ * cell: |d| beyond a radius of curvature, the offset intersects itself), the message
+ * saying which; UST_ENOCONV when `tol` needs more than `grid_max` samples. On error
+ * `res` is untouched and `out` restored.
+ * Memory: out, grid_max^2 points + 2 (grid_max + 2) knots at most; scratch, the same
+ * grid, restored. Time: O(samples) surface evaluations. */
+UST_API ust_status ust_nurbs_make_offset(const ust_nurbs_surface *base, ust_real d,
+                                         ust_real tol, int grid_max, bool refuse_folds,
+                                         ust_nurbs_surface *res,
+                                         ust_real *deviation, ust_arena *out,
+                                         ust_arena *scratch, ust_diag *diag);
+
 /* Exchanges the u and v directions of `s` (knots, ranges, flags; control points
  * transposed into new arrays from `out`), so S'(u, v) = S(v, u). */
 UST_API ust_status ust_nurbs_swap_uv(const ust_nurbs_surface *s, ust_nurbs_surface *r,

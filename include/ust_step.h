@@ -21,7 +21,13 @@
  * ADVANCED_FACE / FACE_SURFACE entities and fills the format-blind face model of
  * ust_face.h (entity_type 0, id = STEP #id), with the length unit of the geometric
  * context converted to millimetres and placements (MAPPED_ITEM, assembly
- * transformations) applied.
+ * transformations) applied. An OFFSET_SURFACE of a plane, cylinder, cone, sphere or
+ * torus is the elementary surface it is (exact; refused where the distance takes a
+ * radius to zero or below, or a torus' tube past its axis); of a B-spline or swept
+ * basis, a bilinear grid that follows S + d N within 1e-4 of the basis's size
+ * (ust_nurbs_make_offset, at most 129 x 129 samples; its deviation is recorded in the
+ * face's max_projection_mm; refused where the basis has no normal or the offset folds
+ * over). Its faces have kind UST_FACE_OFFSET.
  *
  * Errors. Every failure fills the optional ust_diag: `line` (1-based line of the text),
  * `col` (1-based column), `entity` (the #id of the instance being read, 0 in the
@@ -241,7 +247,9 @@ UST_API size_t ust_step_faces_size(const ust_step *doc, ust_arena *scratch);
 
 /* Returns an upper bound of the `scratch` bytes ust_step_faces() uses: a few words per
  * instance for the walk, the relations and the placed items, plus the sampled points
- * of the largest face. Time: O(1). */
+ * of the largest face, plus, when the file has an OFFSET_SURFACE, the sample grid of its
+ * approximation (2 x UST_STEP_OFFSET_GRID^2 points: 0.8 MB in double). Time:
+ * O(instances). */
 UST_API size_t ust_step_faces_scratch_size(const ust_step *doc);
 
 /* Builds the faces of `doc` into `model`.

@@ -1184,9 +1184,8 @@ static ust_status build_140(const ust_iges *doc, const ust_iges_entity *e,
     uint32_t sde;
     ust_nurbs_surface base;
     geo_info bi;
-    ust_vec3 lo, hi, *g = NULL, N0;
+    ust_vec3 lo, hi, N0;
     ust_real tol, sign = 1;
-    int n = 8, i, j;
     ust_status r;
     TRY(reals(st, "NDIR", 3, nd, diag));
     TRY(usti_iges_get_real(st, "D", 0.0, &d, diag));
@@ -1207,92 +1206,12 @@ static ust_status build_140(const ust_iges *doc, const ust_iges_entity *e,
         usti_v3_dot(N0, v3(nd[0], nd[1], nd[2])) < 0) {
         sign = -1;
     }
-    for (;;) {
-        ust_real worst = 0;
-        int m = 2 * n + 1;
+    r = ust_nurbs_make_offset(&base, sign * (ust_real)d, tol, OFFSET_GRID_MAX, false, s, NULL,
+                              out, scratch, diag);
+    if (r != UST_OK) {
         ust_arena_restore(scratch, ms);
-        g = UST_NEW(scratch, ust_vec3, (size_t)m * (size_t)m);
-        if (g == NULL) {
-            ust_arena_restore(out, mo);
-            return ust_arena_oom(scratch, diag, "iges");
-        }
-        for (j = 0; j < m; j++) {
-            for (i = 0; i < m; i++) {
-                ust_real u = base.u0 + (base.u1 - base.u0) * (ust_real)i / (ust_real)(m - 1);
-                ust_real v = base.v0 + (base.v1 - base.v0) * (ust_real)j / (ust_real)(m - 1);
-                ust_vec3 p, nn;
-                if (ust_nurbs_point(&base, u, v, &p) != UST_OK ||
-                    ust_nurbs_normal(&base, u, v, &nn) != UST_OK) {
-                    ust_arena_restore(scratch, ms);
-                    ust_arena_restore(out, mo);
-                    return ent_fail(doc, e, UST_EDEGEN, diag,
-                                    "the base surface has no normal at a sample");
-                }
-                g[(size_t)i + (size_t)j * (size_t)m] =
-                    usti_v3_add(p, usti_v3_scale(nn, sign * (ust_real)d));
-            }
-        }
-        /* The odd samples against the bilinear interpolation of the even ones. */
-        for (j = 1; j < m; j += 2) {
-            for (i = 1; i < m; i += 2) {
-                ust_vec3 a = g[(size_t)(i - 1) + (size_t)(j - 1) * (size_t)m];
-                ust_vec3 b = g[(size_t)(i + 1) + (size_t)(j - 1) * (size_t)m];
-                ust_vec3 c = g[(size_t)(i - 1) + (size_t)(j + 1) * (size_t)m];
-                ust_vec3 dd = g[(size_t)(i + 1) + (size_t)(j + 1) * (size_t)m];
-                ust_vec3 q = usti_v3_scale(usti_v3_add(usti_v3_add(a, b), usti_v3_add(c, dd)),
-                                           UST_R(0.25));
-                worst = usti_max(worst, usti_v3_len(usti_v3_sub(q, g[(size_t)i + (size_t)j * (size_t)m])));
-            }
-        }
-        if (worst <= tol) {
-            break;
-        }
-        if (m >= OFFSET_GRID_MAX) {
-            ust_arena_restore(scratch, ms);
-            ust_arena_restore(out, mo);
-            ust_diag_set(diag, UST_ENOCONV,
-                         "the offset surface needs more than 65 x 65 samples for a "
-                         "deviation of %g; refused",
-                         (double)tol);
-            return at_entity(doc, e, UST_ENOCONV, diag);
-        }
-        n *= 2;
-    }
-    {
-        int m = 2 * n + 1;
-        ust_real *ku, *kv;
-        ust_vec3 *p;
-        ust_nurbs_surface res;
-        ku = UST_NEW(out, ust_real, (size_t)m + 2u);
-        kv = UST_NEW(out, ust_real, (size_t)m + 2u);
-        p = UST_NEW(out, ust_vec3, (size_t)m * (size_t)m);
-        if (ku == NULL || kv == NULL || p == NULL) {
-            ust_arena_restore(scratch, ms);
-            ust_arena_restore(out, mo);
-            return ust_arena_oom(out, diag, "iges");
-        }
-        memcpy(p, g, (size_t)m * (size_t)m * sizeof *p);
-        for (i = 0; i < m; i++) {
-            ku[i + 1] = base.u0 + (base.u1 - base.u0) * (ust_real)i / (ust_real)(m - 1);
-            kv[i + 1] = base.v0 + (base.v1 - base.v0) * (ust_real)i / (ust_real)(m - 1);
-        }
-        ku[m] = base.u1;
-        kv[m] = base.v1;
-        ku[0] = ku[1];
-        kv[0] = kv[1];
-        ku[m + 1] = ku[m];
-        kv[m + 1] = kv[m];
-        memset(&res, 0, sizeof res);
-        res.degree_u = res.degree_v = 1;
-        res.count_u = res.count_v = m;
-        res.knots_u = ku;
-        res.knots_v = kv;
-        res.ctrl = p;
-        res.u0 = ku[0];
-        res.u1 = ku[m];
-        res.v0 = kv[0];
-        res.v1 = kv[m];
-        *s = res;
+        ust_arena_restore(out, mo);
+        return at_entity(doc, e, r, diag);
     }
     ust_arena_restore(scratch, ms);
     gi->kind = UST_FACE_OFFSET;

@@ -1390,3 +1390,161 @@ ust_status ust_nurbs_make_torus(ust_vec3 o, ust_vec3 z, ust_vec3 x, ust_real R, 
     (void)Y;
     return revolve_swapped(&g.c, o, Z, a0, a1, s, out, diag);
 }
+
+/* ---- Offset surfaces ------------------------------------------------------------------- */
+
+ust_status ust_nurbs_make_offset(const ust_nurbs_surface *base, ust_real d, ust_real tol,
+                                 int grid_max, bool refuse_folds, ust_nurbs_surface *res,
+                                 ust_real *deviation,
+                                 ust_arena *out, ust_arena *scratch, ust_diag *diag)
+{
+    ust_arena_mark mo = ust_arena_save(out), ms = ust_arena_save(scratch);
+    ust_vec3 *g = NULL, *nrm = NULL;
+    ust_real worst = 0;
+    int nu = 8, nv = 8, i, j, mu = 17, mv = 17;
+    if (base == NULL || res == NULL || !(tol > 0) || !usti_isfinite(d) || grid_max < 17) {
+        return ust_diag_set(diag, UST_EINVAL, "offset: bad parameters");
+    }
+    USTI_TRY(ust_nurbs_validate(base, diag));
+    for (;;) {
+        ust_real wu = 0, wv = 0, wc = 0;
+        mu = 2 * nu + 1;
+        mv = 2 * nv + 1;
+        ust_arena_restore(scratch, ms);
+        g = UST_NEW(scratch, ust_vec3, (size_t)mu * (size_t)mv);
+        nrm = UST_NEW(scratch, ust_vec3, (size_t)mu * (size_t)mv);
+        if (g == NULL || nrm == NULL) {
+            ust_arena_restore(scratch, ms);
+            return ust_arena_oom(scratch, diag, "offset");
+        }
+        for (j = 0; j < mv; j++) {
+            for (i = 0; i < mu; i++) {
+                ust_real u = base->u0 + (base->u1 - base->u0) * (ust_real)i / (ust_real)(mu - 1);
+                ust_real v = base->v0 + (base->v1 - base->v0) * (ust_real)j / (ust_real)(mv - 1);
+                ust_vec3 p, nn;
+                if (ust_nurbs_point(base, u, v, &p) != UST_OK ||
+                    ust_nurbs_normal(base, u, v, &nn) != UST_OK) {
+                    ust_arena_restore(scratch, ms);
+                    return ust_diag_set(diag, UST_EDEGEN,
+                                        "the base surface has no normal at a sample (u %g, "
+                                        "v %g): the offset is undefined there",
+                                        (double)u, (double)v);
+                }
+                nrm[(size_t)i + (size_t)j * (size_t)mu] = nn;
+                g[(size_t)i + (size_t)j * (size_t)mu] = usti_v3_add(p, usti_v3_scale(nn, d));
+            }
+        }
+#define G(a, b) g[(size_t)(a) + (size_t)(b) * (size_t)mu]
+        /* The odd samples against the interpolation of the even ones: along u, along v
+         * and at the cells' centres (bilinear), each direction refined on its own. */
+        for (j = 0; j < mv; j++) {
+            for (i = 0; i < mu; i++) {
+                ust_vec3 q;
+                if (i % 2 == 1 && j % 2 == 0) {
+                    q = usti_v3_scale(usti_v3_add(G(i - 1, j), G(i + 1, j)), UST_R(0.5));
+                    wu = usti_max(wu, usti_v3_len(usti_v3_sub(q, G(i, j))));
+                } else if (i % 2 == 0 && j % 2 == 1) {
+                    q = usti_v3_scale(usti_v3_add(G(i, j - 1), G(i, j + 1)), UST_R(0.5));
+                    wv = usti_max(wv, usti_v3_len(usti_v3_sub(q, G(i, j))));
+                } else if (i % 2 == 1 && j % 2 == 1) {
+                    q = usti_v3_scale(usti_v3_add(usti_v3_add(G(i - 1, j - 1), G(i + 1, j - 1)),
+                                                  usti_v3_add(G(i - 1, j + 1), G(i + 1, j + 1))),
+                                      UST_R(0.25));
+                    wc = usti_max(wc, usti_v3_len(usti_v3_sub(q, G(i, j))));
+                }
+            }
+        }
+#undef G
+        worst = usti_max(wc, usti_max(wu, wv));
+        if (worst <= tol) {
+            break;
+        }
+        if ((wu > tol || (wc > tol && wv <= tol)) && 2 * mu - 1 > grid_max) {
+            nu = -1;
+        }
+        if ((wv > tol || (wc > tol && wu <= tol)) && 2 * mv - 1 > grid_max) {
+            nv = -1;
+        }
+        if (nu < 0 || nv < 0) {
+            ust_arena_restore(scratch, ms);
+            return ust_diag_set(diag, UST_ENOCONV,
+                                "the offset surface needs more than %d x %d samples for a "
+                                "deviation of %g; refused",
+                                grid_max, grid_max, (double)tol);
+        }
+        if (wu > tol || (wc > tol && wv <= tol)) {
+            nu *= 2;
+        }
+        if (wv > tol || (wc > tol && wu <= tol)) {
+            nv *= 2;
+        }
+    }
+    /* Folding: the diagonals' cross product of every cell against the base normal at its
+     * centre, where the base's cell has it positive (the offset of a surface past a centre
+     * of curvature turns inside out). */
+    for (j = 0; refuse_folds && j + 1 < mv; j++) {
+        for (i = 0; i + 1 < mu; i++) {
+            size_t m = (size_t)mu, k00 = (size_t)i + (size_t)j * m, k11 = k00 + 1u + m;
+            ust_vec3 e1 = usti_v3_sub(g[k11], g[k00]);
+            ust_vec3 e2 = usti_v3_sub(g[k00 + (size_t)m], g[k00 + 1u]);
+            ust_vec3 nb = usti_v3_add(usti_v3_add(nrm[k00], nrm[k11]),
+                                      usti_v3_add(nrm[k00 + 1u], nrm[k00 + (size_t)m]));
+            /* the base's own cell (samples minus the offset), skipped where it collapses
+             * (a pole, a degenerate edge) */
+            ust_vec3 b00 = usti_v3_sub(g[k00], usti_v3_scale(nrm[k00], d));
+            ust_vec3 b11 = usti_v3_sub(g[k11], usti_v3_scale(nrm[k11], d));
+            ust_vec3 b01 = usti_v3_sub(g[k00 + (size_t)m], usti_v3_scale(nrm[k00 + (size_t)m], d));
+            ust_vec3 b10 = usti_v3_sub(g[k00 + 1u], usti_v3_scale(nrm[k00 + 1u], d));
+            ust_real ob = usti_v3_dot(usti_v3_cross(usti_v3_sub(b11, b00), usti_v3_sub(b01, b10)), nb);
+            if (ob > 0 && usti_v3_dot(usti_v3_cross(e1, e2), nb) < 0) {
+                ust_arena_restore(scratch, ms);
+                return ust_diag_set(diag, UST_EDEGEN,
+                                    "the offset by %g folds over near sample (%d, %d): the "
+                                    "distance exceeds a radius of curvature, the offset "
+                                    "surface intersects itself; refused",
+                                    (double)d, i, j);
+            }
+        }
+    }
+    {
+        ust_real *ku = UST_NEW(out, ust_real, (size_t)mu + 2u);
+        ust_real *kv = UST_NEW(out, ust_real, (size_t)mv + 2u);
+        ust_vec3 *p = UST_NEW(out, ust_vec3, (size_t)mu * (size_t)mv);
+        ust_nurbs_surface r;
+        if (ku == NULL || kv == NULL || p == NULL) {
+            ust_arena_restore(scratch, ms);
+            ust_arena_restore(out, mo);
+            return ust_arena_oom(out, diag, "offset");
+        }
+        memcpy(p, g, (size_t)mu * (size_t)mv * sizeof *p);
+        for (i = 0; i < mu; i++) {
+            ku[i + 1] = base->u0 + (base->u1 - base->u0) * (ust_real)i / (ust_real)(mu - 1);
+        }
+        for (i = 0; i < mv; i++) {
+            kv[i + 1] = base->v0 + (base->v1 - base->v0) * (ust_real)i / (ust_real)(mv - 1);
+        }
+        ku[mu] = base->u1;
+        kv[mv] = base->v1;
+        ku[0] = ku[1];
+        kv[0] = kv[1];
+        ku[mu + 1] = ku[mu];
+        kv[mv + 1] = kv[mv];
+        memset(&r, 0, sizeof r);
+        r.degree_u = r.degree_v = 1;
+        r.count_u = mu;
+        r.count_v = mv;
+        r.knots_u = ku;
+        r.knots_v = kv;
+        r.ctrl = p;
+        r.u0 = ku[0];
+        r.u1 = ku[mu];
+        r.v0 = kv[0];
+        r.v1 = kv[mv];
+        *res = r;
+    }
+    ust_arena_restore(scratch, ms);
+    if (deviation != NULL) {
+        *deviation = worst;
+    }
+    return UST_OK;
+}

@@ -28,6 +28,25 @@
 #define UST_STEP_PLACE_DEPTH_MAX 16
 #endif
 
+/* Circle points between exact cosines and sines: 16 by rotation in double; none in the
+ * float build (its cosines' rounding against a rotation by a rounded step made a loop
+ * fold back on itself near a vertex). */
+#ifdef UST_REAL_FLOAT
+#define USTI_STEP_ROTATE_RUN 1u
+#else
+#define USTI_STEP_ROTATE_RUN 16u
+#endif
+
+/* @@ UST_STEP_OFFSET_GRID: most samples per direction of an approximated OFFSET_SURFACE
+ * of a B-spline or swept basis (a bilinear grid, ust_nurbs_make_offset), which must
+ * follow the offset within UST_STEP_OFFSET_REL of the basis's size. */
+#ifndef UST_STEP_OFFSET_GRID
+#define UST_STEP_OFFSET_GRID 129
+#endif
+#ifndef UST_STEP_OFFSET_REL
+#define UST_STEP_OFFSET_REL 1e-4
+#endif
+
 #define NONE UST_STEP_NONE
 
 /* Most control points of a B-spline edge curve (its knots are held on the stack). */
@@ -70,6 +89,8 @@ typedef struct walker {
     uint32_t *seg_first;
     uint32_t solids, shells, placed;
     double radius;         /* the cylinder radius of the analytic face just built (mm) */
+    double offset;         /* OFFSET_SURFACE distance of the face being built (mm), or 0 */
+    char why[UST_DIAG_MSG_MAX]; /* a reason composed for the face being built */
     ust_status fatal;
     ust_diag *diag;
 } walker;
@@ -722,15 +743,16 @@ static uint32_t sample_edge(const ust_step *doc, uint32_t ci, const double a[3],
             n = UST_STEP_EDGE_POINTS_MAX;
         }
         if (pts != NULL) {
-            /* the angle steps by a rotation, restarted from cos and sin every 16 points
-             * (the rounding of the recurrence stays within a few ulps) */
+            /* the angle steps by a rotation, restarted from cos and sin every
+             * USTI_STEP_ROTATE_RUN points (the recurrence's rounding stays within a few
+             * ulps) */
             double dth = (sense ? 1 : -1) * sweep / (double)n, cd = 1, sd = 0, cs = 1, sn = 0;
             cd = (double)usti_cos((ust_real)dth);
             sd = (double)usti_sin((ust_real)dth);
             for (k = 0; k < n; k++) {
                 double lp[3];
                 ust_vec3 q;
-                if (k % 16u == 0) {
+                if (k % USTI_STEP_ROTATE_RUN == 0) {
                     double th = a0 + (sense ? 1 : -1) * sweep * (double)k / (double)n;
                     cs = (double)usti_cos((ust_real)th);
                     sn = (double)usti_sin((ust_real)th);
@@ -1173,7 +1195,7 @@ static ust_status project_loops(walker *w, ust_face *f, const ust_vec3 *mp, ust_
                                 uint32_t np)
 {
     uint32_t k;
-    double dev = 0;
+    double dev = f->max_projection_mm > 0 ? f->max_projection_mm : 0; /* an offset's fit */
     (void)w;
     for (k = 0; k < np; k++) {
         ust_real u, v, dist;
@@ -1586,10 +1608,6 @@ static ust_status analytic_face(walker *w, ust_face *f, uint32_t si, const xf *t
         w->fatal = ust_arena_oom(w->scratch, w->diag, "step");
         return UST_ENOMEM;
     }
-    if (f->kind == UST_FACE_OFFSET) {
-        *reason = "offset surfaces are not approximated";
-        return UST_EUNSUP;
-    }
     if (f->kind != UST_FACE_PLANE && f->kind != UST_FACE_CYLINDER &&
         f->kind != UST_FACE_CONE && f->kind != UST_FACE_SPHERE && f->kind != UST_FACE_TORUS) {
         *reason = "surface type not supported";
@@ -1617,6 +1635,42 @@ static ust_status analytic_face(walker *w, ust_face *f, uint32_t si, const xf *t
                 return UST_EPARSE;
             }
             r2 *= s;
+        }
+    }
+    if (w->offset != 0) {
+        /* an OFFSET_SURFACE of an elementary surface is one of its kind: exact */
+        double od = w->offset, r0 = f->kind == UST_FACE_TORUS ? r2 : r1;
+        const char *what = NULL;
+        switch (f->kind) {
+        case UST_FACE_PLANE:
+            pf.m[9] += pf.m[2] * od;
+            pf.m[10] += pf.m[5] * od;
+            pf.m[11] += pf.m[8] * od;
+            break;
+        case UST_FACE_CONE:
+            r1 += od / (double)usti_cos((ust_real)half);
+            what = r1 < 0 ? "cone's reference radius" : NULL;
+            break;
+        case UST_FACE_TORUS:
+            r2 += od;
+            what = !(r2 > 0) || !(r2 < r1) ? "torus' minor radius" : NULL;
+            break;
+        default:
+            r1 += od;
+            what = !(r1 > 0) ? (f->kind == UST_FACE_SPHERE ? "sphere's radius"
+                                                          : "cylinder's radius")
+                             : NULL;
+            break;
+        }
+        if (what != NULL) {
+            ust_diag_clear(&d);
+            ust_diag_set(&d, UST_EDEGEN, "the offset by %g mm takes the %s %g mm to %g mm: "
+                                         "the offset surface degenerates or intersects "
+                                         "itself; refused",
+                         od, what, r0, f->kind == UST_FACE_TORUS ? r2 : r1);
+            memcpy(w->why, d.msg, sizeof w->why);
+            *reason = w->why;
+            return UST_EDEGEN;
         }
     }
     pf = xf_mul(t, &pf);
@@ -2250,6 +2304,40 @@ static ust_face_kind face_kind_of(uint32_t code)
     return UST_FACE_NURBS;
 }
 
+/* The OFFSET_SURFACE of a B-spline or swept basis (f->surface, in mm): its bilinear
+ * approximation (ust_nurbs_make_offset) replaces it; the largest deviation of the grid
+ * from the offset it samples is recorded in max_projection_mm (the loops' projection
+ * onto it raises it further where they deviate more). Folds and singular normals are
+ * refused with the reason. */
+static ust_status offset_surface(walker *w, ust_face *f, const char **reason)
+{
+    ust_vec3 lo, hi;
+    ust_real dev = 0;
+    ust_nurbs_surface r;
+    ust_diag d;
+    ust_status st;
+    ust_nurbs_ctrl_bbox(&f->surface, &lo, &hi);
+    ust_diag_clear(&d);
+    st = ust_nurbs_make_offset(&f->surface, (ust_real)w->offset,
+                               usti_v3_len(usti_v3_sub(hi, lo)) * (ust_real)UST_STEP_OFFSET_REL,
+                               UST_STEP_OFFSET_GRID, true, &r, &dev, w->out, w->scratch, &d);
+    if (st == UST_ENOMEM) {
+        w->fatal = st;
+        if (w->diag != NULL) {
+            *w->diag = d;
+        }
+        return st;
+    }
+    if (st != UST_OK) {
+        memcpy(w->why, d.msg, sizeof w->why);
+        *reason = w->why;
+        return st;
+    }
+    f->surface = r;
+    f->max_projection_mm = (double)dev;
+    return UST_OK;
+}
+
 /* One face with placement t and unit s (mm per file unit). */
 static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, double s)
 {
@@ -2264,6 +2352,7 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
     uint32_t *loop_np, *loop_seg;
     bool *loop_outer;
     uint32_t nloops = 0;
+    bool offset = false;
     if (w->fill) {
         if (w->nface >= w->cap_face) {
             w->nface++;
@@ -2287,13 +2376,31 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
         /* a RECTANGULAR_TRIMMED_SURFACE(name, basis, u1, u2, v1, v2, usense, vsense): the
          * face's loops bound it anyway; its basis gives the geometry (the sense flags
          * only reverse the parametrisation) */
+        /* an OFFSET_SURFACE(name, basis, distance, self_intersect): its basis's geometry
+         * moved along the basis's normal (distances of nested offsets add) */
         int depth = 0;
-        while (scode == USTI_STEP_RECTANGULAR_TRIMMED_SURFACE && depth++ < 4) {
+        w->offset = 0;
+        while ((scode == USTI_STEP_RECTANGULAR_TRIMMED_SURFACE ||
+                scode == USTI_STEP_OFFSET_SURFACE) && depth++ < 4) {
+            if (scode == USTI_STEP_OFFSET_SURFACE) {
+                double dd;
+                if (!real_of(doc, attr(doc, si, 2), &dd)) {
+                    face_fail(f, UST_EPARSE, "offset surface distance is not a number",
+                              id_of(doc, si));
+                    return;
+                }
+                w->offset += dd * s;
+                offset = true;
+            }
             si = ref_of(doc, attr(doc, si, 1));
             scode = code_of(doc, si);
         }
     }
     f->kind = face_kind_of(scode);
+    if (f->kind == UST_FACE_OFFSET) {
+        face_fail(f, UST_EUNSUP, "offset surface nested deeper than 4", f->surface_id);
+        return;
+    }
     if (si == NONE) {
         face_fail(f, UST_EPARSE, "face without a surface", f->id);
         return;
@@ -2356,6 +2463,13 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     ust_arena_cost(sizeof(ust_face_loop) * nloops);
         if (np > w->max_loop_pts) {
             w->max_loop_pts = np;
+        }
+        if (offset && f->kind != UST_FACE_PLANE && f->kind != UST_FACE_CYLINDER &&
+            f->kind != UST_FACE_CONE && f->kind != UST_FACE_SPHERE &&
+            f->kind != UST_FACE_TORUS) {
+            w->bytes += ust_arena_cost(sizeof(ust_vec3) * UST_STEP_OFFSET_GRID *
+                                       UST_STEP_OFFSET_GRID) +
+                        2 * ust_arena_cost(sizeof(ust_real) * (UST_STEP_OFFSET_GRID + 2));
         }
         if (f->kind == UST_FACE_NURBS) {
             (void)bspline_surface(w, si, t, s, &f->surface, &why);
@@ -2431,6 +2545,13 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     face_fail(f, st, reason, f->surface_id);
                     goto done;
                 }
+                if (offset && (st = offset_surface(w, f, &reason)) != UST_OK) {
+                    if (w->fatal != UST_OK) {
+                        return;
+                    }
+                    face_fail(f, st, reason, f->surface_id);
+                    goto done;
+                }
                 st = project_loops(w, f, mp, uv, np);
             } else if (f->kind == UST_FACE_TABULATED || f->kind == UST_FACE_REVOLUTION) {
                 st = swept_surface(w, f, si, t, s, mp, np, &reason);
@@ -2438,6 +2559,13 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     return;
                 }
                 if (st != UST_OK) {
+                    face_fail(f, st, reason, f->surface_id);
+                    goto done;
+                }
+                if (offset && (st = offset_surface(w, f, &reason)) != UST_OK) {
+                    if (w->fatal != UST_OK) {
+                        return;
+                    }
                     face_fail(f, st, reason, f->surface_id);
                     goto done;
                 }
@@ -2497,6 +2625,9 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
             f->trimmed_area_mm2 = area;
         }
     done:
+        if (offset) {
+            f->kind = UST_FACE_OFFSET;
+        }
         w->pts = NULL;
         ust_arena_restore(w->scratch, sm);
     }
@@ -2810,8 +2941,16 @@ static ust_status walk(walker *w)
 
 size_t ust_step_faces_scratch_size(const ust_step *doc)
 {
-    size_t n = doc->instance_count + 1u;
-    return ust_arena_cost(sizeof(relation) * n) + ust_arena_cost(sizeof(uint32_t) * n) +
+    size_t n = doc->instance_count + 1u, off = 0;
+    uint32_t i;
+    for (i = 0; i < doc->instance_count && off == 0; i++) {
+        if (doc->instances[i].code == USTI_STEP_OFFSET_SURFACE) {
+            /* an offset's grid and its normals (ust_nurbs_make_offset) */
+            off = 2 * ust_arena_cost(sizeof(ust_vec3) * UST_STEP_OFFSET_GRID *
+                                     UST_STEP_OFFSET_GRID);
+        }
+    }
+    return off + ust_arena_cost(sizeof(relation) * n) + ust_arena_cost(sizeof(uint32_t) * n) +
            2 * ust_arena_cost(n) + ust_arena_cost(sizeof(emitted) * (4 * n + 16)) / 4 +
            ust_arena_cost(sizeof(double) * 3 * (UST_STEP_EDGE_POINTS_MAX + 1)) +
            /* a B-spline edge's curve while it is sampled */

@@ -122,3 +122,67 @@ void test_step_fixtures_shared_edges(ustt *t)
     }
     CHECK(shared == 2);
 }
+
+/* Whether `s` holds `w` (by hand: the bare RISC-V target's <string.h> is small). */
+static int holds(const char *s, const char *w)
+{
+    size_t n = strlen(w);
+    for (; *s != '\0'; s++) {
+        if (strncmp(s, w, n) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* OFFSET_SURFACEs: of a cylinder, exact (an elementary cylinder of radius R + d); of the
+ * same quarter as a rational B-spline, the bilinear approximation, its deviation recorded
+ * and its area within that deviation's share; refused, with the reason, where the offset
+ * by -5 mm of radius 3 mm passes the axis (both kinds). */
+void test_step_fixtures_offset(ustt *t)
+{
+    ust_step doc;
+    ust_step_model m;
+    const double want = 302 * PI / 2 * 400;
+    ust_arena_mark m0 = ust_arena_save(&t->out);
+    ust_status st = load_model(t, "offset.stp", &doc, &m);
+    if (st == UST_EIO) {
+        SKIP("fixtures/step is absent (no file system on this target)");
+    }
+    if (st == UST_ENOMEM) {
+        SKIP("the offset's 129 x 129 grid does not fit this target's arena");
+    }
+    CHECK(st == UST_OK);
+    if (st != UST_OK) {
+        return;
+    }
+    CHECK(m.face_count == 2 && m.usable == 2);
+    if (m.face_count == 2 && m.usable == 2) {
+        const ust_face *ex = &m.faces[0], *ap = &m.faces[1];
+        CHECK(ex->kind == UST_FACE_OFFSET && ap->kind == UST_FACE_OFFSET);
+        CHECK(ustt_near(ex->trimmed_area_mm2, want, want * USTT_TOL_REL * 10));
+        CHECK(ex->max_projection_mm < 1e-6 * 302);
+        /* the grid's chords cut the arc by at most the deviation recorded (and it is not
+         * zero: the grid is an approximation) */
+        CHECK(ap->max_projection_mm > 0 && ap->max_projection_mm <= 0.05);
+        CHECK(ustt_near(ap->trimmed_area_mm2, want, want * ap->max_projection_mm / 302 * 2));
+        CHECK(ap->trimmed_area_mm2 < want); /* inscribed */
+        if (ustt_verbose()) {
+            ustt_printf("offset: exact %.9g, approximated %.9g (want %.9g), deviation %.3g mm\n",
+                    ex->trimmed_area_mm2, ap->trimmed_area_mm2, want, ap->max_projection_mm);
+        }
+    }
+    ust_arena_restore(&t->out, m0);
+    st = load_model(t, "offset_refused.stp", &doc, &m);
+    CHECK(st == UST_OK);
+    if (st == UST_OK) {
+        CHECK(m.face_count == 2 && m.usable == 0);
+        if (m.face_count == 2) {
+            CHECK(m.faces[0].status == UST_EDEGEN && m.faces[1].status == UST_EDEGEN);
+            CHECK(holds(m.faces[0].reason, "radius"));
+            CHECK(holds(m.faces[1].reason, "folds over"));
+            CHECK(m.faces[0].kind == UST_FACE_OFFSET && m.faces[1].kind == UST_FACE_OFFSET);
+        }
+    }
+    ust_arena_restore(&t->out, m0);
+}

@@ -1447,6 +1447,73 @@ static void sw_bracket(stepw *w, int faces[3])
     }
 }
 
+/* A quarter cylinder face of radius R + d, 0..L along z, on an OFFSET_SURFACE by d of a
+ * cylinder of radius R (an elementary CYLINDRICAL_SURFACE, or with `bspline` the same
+ * quarter as a rational B_SPLINE_SURFACE_WITH_KNOTS, u round from +x to +y, v along z:
+ * its normal S_u x S_v points outwards too). The edges lie on the offset. */
+static int sw_offset_cylinder_face(stepw *w, double R, double d, double L, int bspline)
+{
+    int ax = sw_ax(w, 0, 0, 0, 0, 0, 1, 1, 0, 0), top = sw_ax(w, 0, 0, L, 0, 0, 1, 1, 0, 0);
+    double Q = R + d, p[4][3] = {{Q, 0, 0}, {0, Q, 0}, {0, Q, L}, {Q, 0, L}};
+    int v[4], e[4], fwd[4] = {1, 1, 0, 0}, i, c0, c1, basis, off;
+    if (bspline) {
+        double c[3][2] = {{R, 0}, {R, R}, {0, R}};
+        int q[3][2];
+        for (i = 0; i < 3; i++) {
+            q[i][0] = sw_pt(w, c[i][0], c[i][1], 0);
+            q[i][1] = sw_pt(w, c[i][0], c[i][1], L);
+        }
+        basis = sw_add(w, "(BOUNDED_SURFACE()B_SPLINE_SURFACE(2,1,((#%d,#%d),(#%d,#%d),(#%d,#%d)),"
+                          ".UNSPECIFIED.,.F.,.F.,.F.)B_SPLINE_SURFACE_WITH_KNOTS((3,3),(2,2),"
+                          "(0.,1.),(0.,1.),.UNSPECIFIED.)GEOMETRIC_REPRESENTATION_ITEM()"
+                          "RATIONAL_B_SPLINE_SURFACE(((1.,1.),(%.17g,%.17g),(1.,1.)))"
+                          "REPRESENTATION_ITEM('')SURFACE())",
+                       q[0][0], q[0][1], q[1][0], q[1][1], q[2][0], q[2][1], sqrt(0.5), sqrt(0.5));
+    } else {
+        basis = sw_add(w, "CYLINDRICAL_SURFACE('',#%d,%.17g)", ax, R);
+    }
+    off = sw_add(w, "OFFSET_SURFACE('',#%d,%.17g,.F.)", basis, d);
+    for (i = 0; i < 4; i++) {
+        v[i] = sw_vertex(w, p[i][0], p[i][1], p[i][2]);
+    }
+    c0 = sw_add(w, "CIRCLE('',#%d,%.17g)", ax, fabs(Q));
+    c1 = sw_add(w, "CIRCLE('',#%d,%.17g)", top, fabs(Q));
+    e[0] = sw_add(w, "EDGE_CURVE('',#%d,#%d,#%d,.T.)", v[0], v[1], c0);
+    e[1] = sw_line_edge(w, v[1], v[2], p[1], p[2]);
+    e[2] = sw_add(w, "EDGE_CURVE('',#%d,#%d,#%d,.T.)", v[3], v[2], c1);
+    e[3] = sw_line_edge(w, v[0], v[3], p[0], p[3]);
+    return sw_add(w, "ADVANCED_FACE('',(#%d),#%d,.T.)", sw_bound(w, e, fwd, 4, 1), off);
+}
+
+/* The offset fixtures (written after the others: their files are new). */
+static void step_offset_fixtures(const char *dir)
+{
+    stepw w;
+    int ctx, rep, f[4];
+    sw_begin(&w, "offset.stp",
+             "offset: quarter cylinders, 400 mm long, on OFFSET_SURFACEs by 2 mm: of a "
+             "CYLINDRICAL_SURFACE R 300 (exact) and of the same quarter as a rational B-spline "
+             "(approximated). Areas 302 pi / 2 * 400 mm2 each.");
+    ctx = sw_context(&w, 0);
+    f[0] = sw_offset_cylinder_face(&w, 300, 2, 400, 0);
+    f[1] = sw_offset_cylinder_face(&w, 300, 2, 400, 1);
+    rep = sw_surface_model(&w, f, 2, ctx, "MANIFOLD_SURFACE_SHAPE_REPRESENTATION");
+    sw_product(&w, "offset panels", rep);
+    sw_end(&w, dir, "offset.stp");
+    printf("offset.stp: areas %.9f mm2 each\n", 302 * M_PI / 2 * 400);
+
+    sw_begin(&w, "offset_refused.stp",
+             "offset_refused: quarter cylinders R 3 offset by -5 mm (through the axis: the "
+             "offset intersects itself), elementary and B-spline. Both faces refused.");
+    ctx = sw_context(&w, 0);
+    f[0] = sw_offset_cylinder_face(&w, 3, -5, 10, 0);
+    f[1] = sw_offset_cylinder_face(&w, 3, -5, 10, 1);
+    rep = sw_surface_model(&w, f, 2, ctx, "MANIFOLD_SURFACE_SHAPE_REPRESENTATION");
+    sw_product(&w, "refused offsets", rep);
+    sw_end(&w, dir, "offset_refused.stp");
+    printf("offset_refused.stp: two faces refused\n");
+}
+
 static void step_fixtures(const char *dir)
 {
     stepw w;
@@ -2946,5 +3013,6 @@ int main(int argc, char **argv)
     sheet_files(dir);
     dome_panel(dir);
     step_fixtures(argc > 2 ? argv[2] : "fixtures/step");
+    step_offset_fixtures(argc > 2 ? argv[2] : "fixtures/step");
     return 0;
 }
