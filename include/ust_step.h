@@ -237,6 +237,10 @@ typedef struct ust_step_model {
     uint32_t solid_count;     /* MANIFOLD_SOLID_BREP and BREP_WITH_VOIDS */
     uint32_t shell_count;     /* shells reached */
     uint32_t placed_count;    /* shape instances placed (assembly occurrences) */
+    uint32_t pcurve_edges;    /* loop segments of B-spline faces taken from the edges'
+                                 PCURVEs on the face's surface (2D B-spline curves) */
+    double pcurve_max_dev_mm; /* the largest distance of the surface along those from the
+                                 model-space edges' polylines; -1 when none */
 } ust_step_model;
 
 /* Returns an upper bound of the `out` bytes ust_step_faces() uses for `doc` (faces,

@@ -90,6 +90,8 @@ typedef struct walker {
     uint32_t solids, shells, placed;
     double radius;         /* the cylinder radius of the analytic face just built (mm) */
     double offset;         /* OFFSET_SURFACE distance of the face being built (mm), or 0 */
+    uint32_t pcurve_edges; /* loop segments taken from PCURVEs */
+    double pcurve_dev;     /* their largest distance from the model-space edges (mm) */
     char why[UST_DIAG_MSG_MAX]; /* a reason composed for the face being built */
     ust_status fatal;
     ust_diag *diag;
@@ -1213,6 +1215,154 @@ static ust_status project_loops(walker *w, ust_face *f, const ust_vec3 *mp, ust_
     f->max_projection_mm = dev;
     f->flags |= UST_FACE_PROJECTED;
     return UST_OK;
+}
+
+/* ---- PCURVEs ------------------------------------------------------------------------- */
+
+/* The 2D B-spline curve of a PCURVE of edge curve `ci` (a SURFACE_CURVE or SEAM_CURVE)
+ * on surface `si` whose start lies nearest `near` (a seam has two), in scratch; false if
+ * there is none. */
+static bool pcurve_of(walker *w, uint32_t ci, uint32_t si, ust_vec2 near, ust_nurbs_curve *pc)
+{
+    const ust_step *doc = w->doc;
+    uint32_t code = code_of(doc, ci), l, k, n;
+    double best = -1;
+    xf id;
+    bool found = false;
+    if (code != USTI_STEP_SURFACE_CURVE && code != USTI_STEP_SEAM_CURVE) {
+        return false;
+    }
+    l = attr(doc, ci, 2);
+    if (l == NONE || doc->values[l].kind != UST_STEP_LIST) {
+        return false;
+    }
+    xf_identity(&id);
+    n = doc->values[l].n;
+    for (k = 0; k < n; k++) {
+        uint32_t pi = ref_of(doc, ust_step_item(doc, l, k)), dr, c2, items;
+        bcurve bc;
+        ust_nurbs_curve c;
+        const char *why = NULL;
+        ust_vec3 q[3];
+        uint32_t j;
+        if (code_of(doc, pi) != USTI_STEP_PCURVE || ref_of(doc, attr(doc, pi, 1)) != si) {
+            continue;
+        }
+        dr = ref_of(doc, attr(doc, pi, 2));
+        items = code_of(doc, dr) == USTI_STEP_DEFINITIONAL_REPRESENTATION ? attr(doc, dr, 1)
+                                                                           : NONE;
+        c2 = items != NONE ? ref_of(doc, ust_step_item(doc, items, 0)) : NONE;
+        if (c2 == NONE || !bcurve_init(doc, c2, &bc) ||
+            bcurve_nurbs(doc, &bc, w->scratch, 1.0, &id, &c, &why) != UST_OK) {
+            continue;
+        }
+        /* the distance of the curve (64 samples per span) from `near` */
+        for (j = 0; j <= 64u * (uint32_t)(c.count - c.degree); j++) {
+            double t = (double)c.t0 + (double)(c.t1 - c.t0) * j / (64.0 * (c.count - c.degree));
+            double dx, dy;
+            (void)ust_nurbs_curve_eval(&c, (ust_real)t, 0, q);
+            dx = (double)q[0].x - (double)near.x;
+            dy = (double)q[0].y - (double)near.y;
+            if (best < 0 || dx * dx + dy * dy < best) {
+                best = dx * dx + dy * dy;
+                *pc = c;
+                found = true;
+            }
+        }
+    }
+    return found;
+}
+
+/* The parameter of curve c nearest `p` in the plane (64 samples per span). */
+static double pcurve_param(const ust_nurbs_curve *c, ust_vec2 p)
+{
+    uint32_t j, m = 64u * (uint32_t)(c->count - c->degree);
+    double best = -1, bt = (double)c->t0;
+    for (j = 0; j <= m; j++) {
+        double t = (double)c->t0 + (double)(c->t1 - c->t0) * j / (double)m, dx, dy;
+        ust_vec3 q[3];
+        (void)ust_nurbs_curve_eval(c, (ust_real)t, 0, q);
+        dx = (double)q[0].x - (double)p.x;
+        dy = (double)q[0].y - (double)p.y;
+        if (best < 0 || dx * dx + dy * dy < best) {
+            best = dx * dx + dy * dy;
+            bt = t;
+        }
+    }
+    return bt;
+}
+
+/* Distance from p to segment ab (model space). */
+static double seg_dist(ust_vec3 p, ust_vec3 a, ust_vec3 b)
+{
+    ust_vec3 ab = usti_v3_sub(b, a), ap = usti_v3_sub(p, a);
+    double l2 = (double)usti_v3_dot(ab, ab), t = l2 > 0 ? (double)usti_v3_dot(ap, ab) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return (double)usti_v3_len(usti_v3_sub(p, usti_v3_add(a, usti_v3_scale(ab, (ust_real)t))));
+}
+
+/* The loops of a B-spline face from the PCURVEs of its edges where the file has them on
+ * the face's surface `si`: each such segment's points become the 2D curve sampled as
+ * many times between the parameters nearest its end points' projections, when the
+ * surface at those points lies within 10 chordal tolerances of the model-space edge's
+ * polyline (else the projection stays); the largest such distance is recorded. */
+static void pcurve_loops(walker *w, ust_face *f, uint32_t si, const ust_vec3 *mp, ust_vec2 *uv)
+{
+    const ust_step *doc = w->doc;
+    uint32_t li;
+    for (li = 0; li < f->loop_count; li++) {
+        const ust_face_loop *lp = &f->loops[li];
+        uint32_t base = (uint32_t)(lp->uv - uv), sk;
+        for (sk = 0; sk < lp->segment_count; sk++) {
+            const ust_face_segment *sg = &lp->segments[sk];
+            uint32_t a = sg->first, e = sk + 1u < lp->segment_count ? lp->segments[sk + 1].first
+                                                                  : lp->count;
+            uint32_t n = e - a, k, ei = ust_step_find(doc, sg->edge);
+            uint32_t ci = ei != NONE ? ref_of(doc, attr(doc, ei, 3)) : NONE;
+            ust_arena_mark mk = ust_arena_save(w->scratch);
+            ust_nurbs_curve pc;
+            ust_vec2 *q;
+            double ta, tb, dev = 0;
+            if (ci == NONE || n == 0 || !pcurve_of(w, ci, si, uv[base + a], &pc)) {
+                ust_arena_restore(w->scratch, mk);
+                continue;
+            }
+            q = UST_NEW(w->scratch, ust_vec2, n);
+            if (q == NULL) {
+                ust_arena_restore(w->scratch, mk);
+                continue;
+            }
+            ta = pcurve_param(&pc, uv[base + a]);
+            tb = pcurve_param(&pc, uv[base + (e % lp->count)]);
+            for (k = 0; k < n && dev <= 10 * UST_STEP_CHORD_TOL; k++) {
+                ust_vec3 c[3], p;
+                double dmin = -1;
+                uint32_t j, j0 = k >= 2 ? k - 2 : 0, j1 = k + 2 < n ? k + 2 : n;
+                (void)ust_nurbs_curve_eval(&pc, (ust_real)(ta + (tb - ta) * k / n), 0, c);
+                q[k].x = c[0].x;
+                q[k].y = c[0].y;
+                if (ust_nurbs_point(&f->surface, q[k].x, q[k].y, &p) != UST_OK) {
+                    dev = 1e300;
+                    break;
+                }
+                for (j = j0; j < j1 || j == j0; j++) {
+                    double dd = seg_dist(p, mp[base + a + j], mp[base + (a + j + 1u) % lp->count]);
+                    if (dmin < 0 || dd < dmin) {
+                        dmin = dd;
+                    }
+                }
+                dev = dmin > dev ? dmin : dev;
+            }
+            if (dev <= 10 * UST_STEP_CHORD_TOL) {
+                memcpy(&uv[base + a], q, sizeof *q * n);
+                w->pcurve_edges++;
+                if (dev > w->pcurve_dev) {
+                    w->pcurve_dev = dev;
+                }
+            }
+            ust_arena_restore(w->scratch, mk);
+        }
+    }
 }
 
 /* Reverses loop q[0..n-1] keeping q[0] first (q0, q(n-1), ..., q1) and its segments
@@ -2553,6 +2703,9 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     goto done;
                 }
                 st = project_loops(w, f, mp, uv, np);
+                if (st == UST_OK && !offset) {
+                    pcurve_loops(w, f, si, mp, uv);
+                }
             } else if (f->kind == UST_FACE_TABULATED || f->kind == UST_FACE_REVOLUTION) {
                 st = swept_surface(w, f, si, t, s, mp, np, &reason);
                 if (w->fatal != UST_OK) {
@@ -3079,6 +3232,8 @@ ust_status ust_step_faces(const ust_step *doc, ust_step_model *model, ust_arena 
     m.solid_count = w.solids;
     m.shell_count = w.shells;
     m.placed_count = w.placed;
+    m.pcurve_edges = w.pcurve_edges;
+    m.pcurve_max_dev_mm = w.pcurve_edges > 0 ? w.pcurve_dev : -1;
     *model = m;
     return UST_OK;
 }

@@ -99,6 +99,15 @@ void test_step_shared_every_file(ustt *t)
             continue;
         }
         CHECK_MSG(doc.dangling == 0, f->name);
+        /* the Rhino cage's B-spline faces have PCURVEs (on the surface: the 3D edges
+         * within rounding); the other files have none */
+        if (strcmp(f->name, "rhino_splinecage.stp") == 0) {
+            CHECK_MSG(m.pcurve_edges >= 12 && m.pcurve_max_dev_mm >= 0 &&
+                          m.pcurve_max_dev_mm < 1e-3,
+                      f->name);
+        } else {
+            CHECK_MSG(m.pcurve_edges == 0 && m.pcurve_max_dev_mm < 0, f->name);
+        }
         CHECK_MSG(strcmp(m.units, f->units) == 0, f->name);
         distinct(&m, &all, &usable);
         CHECK_MSG(all == f->faces, f->name);

@@ -15,4 +15,16 @@ if want step5; then
     ust info "fixtures/step/offset_refused.stp"
     rc_is 0 && out_has 'faces: +2 \(0 usable\)' && out_has "takes the cylinder's radius 3 mm" &&
         out_has 'folds over' && out_has 'intersects itself'
+
+    begin "step5: info --json plate.stp has no PCURVE segments"
+    ust info --json "fixtures/step/plate.stp"
+    rc_is 0 && json_ok "$T/out" pcurve_edges=0 pcurve_max_dev_mm:null
+
+    if [ -f ../shared/step/rhino_splinecage.stp ]; then
+        begin "step5: the Rhino cage's loops come from its PCURVEs"
+        ust info --json ../shared/step/rhino_splinecage.stp
+        rc_is 0 && json_ok "$T/out" pcurve_edges'>'11 pcurve_max_dev_mm'<'0.001 usable=4
+    else
+        skip step5-shared-step-absent
+    fi
 fi

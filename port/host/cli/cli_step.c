@@ -53,6 +53,14 @@ static void print_json(cli_file *f, const char *path, const ust_step *doc,
     cli_file_printf(f, "],\n  \"solids\": %u,\n  \"shells\": %u,\n  \"placements\": %u,\n",
                     (unsigned)m->solid_count, (unsigned)m->shell_count,
                     (unsigned)m->placed_count);
+    cli_file_printf(f, "  \"pcurve_edges\": %u,\n  \"pcurve_max_dev_mm\": ",
+                    (unsigned)m->pcurve_edges);
+    if (m->pcurve_edges > 0) {
+        cli_json_real(f, m->pcurve_max_dev_mm);
+    } else {
+        cli_file_printf(f, "null");
+    }
+    cli_file_printf(f, ",\n");
     cli_file_printf(f, "  \"face_count\": %u,\n  \"usable\": %u,\n  \"faces\": [",
                     (unsigned)m->face_count, (unsigned)m->usable);
     for (k = 0; k < m->face_count; k++) {
@@ -121,6 +129,11 @@ static void print_text(cli_file *f, const char *path, const ust_step *doc,
     cli_file_printf(f, "\ninstances:    %u; %u solids, %u shells, %u placements\n",
                     (unsigned)doc->instance_count, (unsigned)m->solid_count,
                     (unsigned)m->shell_count, (unsigned)m->placed_count);
+    if (m->pcurve_edges > 0) {
+        cli_file_printf(f, "pcurves:      %u loop segments from PCURVEs (largest distance "
+                           "from the 3D edges %.3g mm)\n",
+                        (unsigned)m->pcurve_edges, m->pcurve_max_dev_mm);
+    }
     cli_file_printf(f, "faces:        %u (%u usable)\n", (unsigned)m->face_count,
                     (unsigned)m->usable);
     cli_file_printf(f, "  %-8s %-10s %-9s %5s %16s %11s  %s\n", "#id", "kind", "surface",
