@@ -1341,6 +1341,20 @@ static void pcurve_loops(walker *w, ust_face *f, uint32_t si, const ust_vec3 *mp
                 (void)ust_nurbs_curve_eval(&pc, (ust_real)(ta + (tb - ta) * k / n), 0, c);
                 q[k].x = c[0].x;
                 q[k].y = c[0].y;
+                /* on the surface by definition: rounding (the float build) may put it a
+                 * little outside the knot range; farther is a PCURVE of another range */
+                {
+                    ust_real x = q[k].x, y = q[k].y;
+                    const ust_nurbs_surface *sf = &f->surface;
+                    ust_real su = sf->knots_u[sf->count_u] - sf->knots_u[sf->degree_u];
+                    ust_real sv = sf->knots_v[sf->count_v] - sf->knots_v[sf->degree_v];
+                    (void)usti_face_clamp(sf, &q[k].x, &q[k].y);
+                    if (usti_fabs(x - q[k].x) > su * UST_R(1e-5) ||
+                        usti_fabs(y - q[k].y) > sv * UST_R(1e-5)) {
+                        dev = 1e300;
+                        break;
+                    }
+                }
                 if (ust_nurbs_point(&f->surface, q[k].x, q[k].y, &p) != UST_OK) {
                     dev = 1e300;
                     break;
