@@ -28,6 +28,25 @@
 #define UST_STEP_PLACE_DEPTH_MAX 16
 #endif
 
+/* Circle points between exact cosines and sines: 16 by rotation in double; none in the
+ * float build (its cosines' rounding against a rotation by a rounded step made a loop
+ * fold back on itself near a vertex). */
+#ifdef UST_REAL_FLOAT
+#define USTI_STEP_ROTATE_RUN 1u
+#else
+#define USTI_STEP_ROTATE_RUN 16u
+#endif
+
+/* @@ UST_STEP_OFFSET_GRID: most samples per direction of an approximated OFFSET_SURFACE
+ * of a B-spline or swept basis (a bilinear grid, ust_nurbs_make_offset), which must
+ * follow the offset within UST_STEP_OFFSET_REL of the basis's size. */
+#ifndef UST_STEP_OFFSET_GRID
+#define UST_STEP_OFFSET_GRID 129
+#endif
+#ifndef UST_STEP_OFFSET_REL
+#define UST_STEP_OFFSET_REL 1e-4
+#endif
+
 #define NONE UST_STEP_NONE
 
 /* Most control points of a B-spline edge curve (its knots are held on the stack). */
@@ -69,6 +88,11 @@ typedef struct walker {
     ust_vec3 *pts;         /* scratch: points of the face being built */
     uint32_t *seg_first;
     uint32_t solids, shells, placed;
+    double radius;         /* the cylinder radius of the analytic face just built (mm) */
+    double offset;         /* OFFSET_SURFACE distance of the face being built (mm), or 0 */
+    uint32_t pcurve_edges; /* loop segments taken from PCURVEs */
+    double pcurve_dev;     /* their largest distance from the model-space edges (mm) */
+    char why[UST_DIAG_MSG_MAX]; /* a reason composed for the face being built */
     ust_status fatal;
     ust_diag *diag;
 } walker;
@@ -721,11 +745,26 @@ static uint32_t sample_edge(const ust_step *doc, uint32_t ci, const double a[3],
             n = UST_STEP_EDGE_POINTS_MAX;
         }
         if (pts != NULL) {
+            /* the angle steps by a rotation, restarted from cos and sin every
+             * USTI_STEP_ROTATE_RUN points (the recurrence's rounding stays within a few
+             * ulps) */
+            double dth = (sense ? 1 : -1) * sweep / (double)n, cd = 1, sd = 0, cs = 1, sn = 0;
+            cd = (double)usti_cos((ust_real)dth);
+            sd = (double)usti_sin((ust_real)dth);
             for (k = 0; k < n; k++) {
-                double th = a0 + (sense ? 1 : -1) * sweep * (double)k / (double)n, lp[3];
+                double lp[3];
                 ust_vec3 q;
-                lp[0] = r1 * (double)usti_cos((ust_real)th);
-                lp[1] = r2 * (double)usti_sin((ust_real)th);
+                if (k % USTI_STEP_ROTATE_RUN == 0) {
+                    double th = a0 + (sense ? 1 : -1) * sweep * (double)k / (double)n;
+                    cs = (double)usti_cos((ust_real)th);
+                    sn = (double)usti_sin((ust_real)th);
+                } else {
+                    double c2 = cs * cd - sn * sd;
+                    sn = sn * cd + cs * sd;
+                    cs = c2;
+                }
+                lp[0] = r1 * cs;
+                lp[1] = r2 * sn;
                 lp[2] = 0;
                 q = xf_point(&f, lp);
                 pts[k][0] = q.x;
@@ -1158,7 +1197,7 @@ static ust_status project_loops(walker *w, ust_face *f, const ust_vec3 *mp, ust_
                                 uint32_t np)
 {
     uint32_t k;
-    double dev = 0;
+    double dev = f->max_projection_mm > 0 ? f->max_projection_mm : 0; /* an offset's fit */
     (void)w;
     for (k = 0; k < np; k++) {
         ust_real u, v, dist;
@@ -1176,6 +1215,168 @@ static ust_status project_loops(walker *w, ust_face *f, const ust_vec3 *mp, ust_
     f->max_projection_mm = dev;
     f->flags |= UST_FACE_PROJECTED;
     return UST_OK;
+}
+
+/* ---- PCURVEs ------------------------------------------------------------------------- */
+
+/* The 2D B-spline curve of a PCURVE of edge curve `ci` (a SURFACE_CURVE or SEAM_CURVE)
+ * on surface `si` whose start lies nearest `near` (a seam has two), in scratch; false if
+ * there is none. */
+static bool pcurve_of(walker *w, uint32_t ci, uint32_t si, ust_vec2 near, ust_nurbs_curve *pc)
+{
+    const ust_step *doc = w->doc;
+    uint32_t code = code_of(doc, ci), l, k, n;
+    double best = -1;
+    xf id;
+    bool found = false;
+    if (code != USTI_STEP_SURFACE_CURVE && code != USTI_STEP_SEAM_CURVE) {
+        return false;
+    }
+    l = attr(doc, ci, 2);
+    if (l == NONE || doc->values[l].kind != UST_STEP_LIST) {
+        return false;
+    }
+    xf_identity(&id);
+    n = doc->values[l].n;
+    for (k = 0; k < n; k++) {
+        uint32_t pi = ref_of(doc, ust_step_item(doc, l, k)), dr, c2, items;
+        bcurve bc;
+        ust_nurbs_curve c;
+        const char *why = NULL;
+        ust_vec3 q[3];
+        uint32_t j;
+        if (code_of(doc, pi) != USTI_STEP_PCURVE || ref_of(doc, attr(doc, pi, 1)) != si) {
+            continue;
+        }
+        dr = ref_of(doc, attr(doc, pi, 2));
+        items = code_of(doc, dr) == USTI_STEP_DEFINITIONAL_REPRESENTATION ? attr(doc, dr, 1)
+                                                                           : NONE;
+        c2 = items != NONE ? ref_of(doc, ust_step_item(doc, items, 0)) : NONE;
+        if (c2 == NONE || !bcurve_init(doc, c2, &bc) ||
+            bcurve_nurbs(doc, &bc, w->scratch, 1.0, &id, &c, &why) != UST_OK) {
+            continue;
+        }
+        /* the distance of the curve (64 samples per span) from `near` */
+        for (j = 0; j <= 64u * (uint32_t)(c.count - c.degree); j++) {
+            double t = (double)c.t0 + (double)(c.t1 - c.t0) * j / (64.0 * (c.count - c.degree));
+            double dx, dy;
+            (void)ust_nurbs_curve_eval(&c, (ust_real)t, 0, q);
+            dx = (double)q[0].x - (double)near.x;
+            dy = (double)q[0].y - (double)near.y;
+            if (best < 0 || dx * dx + dy * dy < best) {
+                best = dx * dx + dy * dy;
+                *pc = c;
+                found = true;
+            }
+        }
+    }
+    return found;
+}
+
+/* The parameter of curve c nearest `p` in the plane (64 samples per span). */
+static double pcurve_param(const ust_nurbs_curve *c, ust_vec2 p)
+{
+    uint32_t j, m = 64u * (uint32_t)(c->count - c->degree);
+    double best = -1, bt = (double)c->t0;
+    for (j = 0; j <= m; j++) {
+        double t = (double)c->t0 + (double)(c->t1 - c->t0) * j / (double)m, dx, dy;
+        ust_vec3 q[3];
+        (void)ust_nurbs_curve_eval(c, (ust_real)t, 0, q);
+        dx = (double)q[0].x - (double)p.x;
+        dy = (double)q[0].y - (double)p.y;
+        if (best < 0 || dx * dx + dy * dy < best) {
+            best = dx * dx + dy * dy;
+            bt = t;
+        }
+    }
+    return bt;
+}
+
+/* Distance from p to segment ab (model space). */
+static double seg_dist(ust_vec3 p, ust_vec3 a, ust_vec3 b)
+{
+    ust_vec3 ab = usti_v3_sub(b, a), ap = usti_v3_sub(p, a);
+    double l2 = (double)usti_v3_dot(ab, ab), t = l2 > 0 ? (double)usti_v3_dot(ap, ab) / l2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return (double)usti_v3_len(usti_v3_sub(p, usti_v3_add(a, usti_v3_scale(ab, (ust_real)t))));
+}
+
+/* The loops of a B-spline face from the PCURVEs of its edges where the file has them on
+ * the face's surface `si`: each such segment's points become the 2D curve sampled as
+ * many times between the parameters nearest its end points' projections, when the
+ * surface at those points lies within 10 chordal tolerances of the model-space edge's
+ * polyline (else the projection stays); the largest such distance is recorded. */
+static void pcurve_loops(walker *w, ust_face *f, uint32_t si, const ust_vec3 *mp, ust_vec2 *uv)
+{
+    const ust_step *doc = w->doc;
+    uint32_t li;
+    for (li = 0; li < f->loop_count; li++) {
+        const ust_face_loop *lp = &f->loops[li];
+        uint32_t base = (uint32_t)(lp->uv - uv), sk;
+        for (sk = 0; sk < lp->segment_count; sk++) {
+            const ust_face_segment *sg = &lp->segments[sk];
+            uint32_t a = sg->first, e = sk + 1u < lp->segment_count ? lp->segments[sk + 1].first
+                                                                  : lp->count;
+            uint32_t n = e - a, k, ei = ust_step_find(doc, sg->edge);
+            uint32_t ci = ei != NONE ? ref_of(doc, attr(doc, ei, 3)) : NONE;
+            ust_arena_mark mk = ust_arena_save(w->scratch);
+            ust_nurbs_curve pc;
+            ust_vec2 *q;
+            double ta, tb, dev = 0;
+            if (ci == NONE || n == 0 || !pcurve_of(w, ci, si, uv[base + a], &pc)) {
+                ust_arena_restore(w->scratch, mk);
+                continue;
+            }
+            q = UST_NEW(w->scratch, ust_vec2, n);
+            if (q == NULL) {
+                ust_arena_restore(w->scratch, mk);
+                continue;
+            }
+            ta = pcurve_param(&pc, uv[base + a]);
+            tb = pcurve_param(&pc, uv[base + (e % lp->count)]);
+            for (k = 0; k < n && dev <= 10 * UST_STEP_CHORD_TOL; k++) {
+                ust_vec3 c[3], p;
+                double dmin = -1;
+                uint32_t j, j0 = k >= 2 ? k - 2 : 0, j1 = k + 2 < n ? k + 2 : n;
+                (void)ust_nurbs_curve_eval(&pc, (ust_real)(ta + (tb - ta) * k / n), 0, c);
+                q[k].x = c[0].x;
+                q[k].y = c[0].y;
+                /* on the surface by definition: rounding (the float build) may put it a
+                 * little outside the knot range; farther is a PCURVE of another range */
+                {
+                    ust_real x = q[k].x, y = q[k].y;
+                    const ust_nurbs_surface *sf = &f->surface;
+                    ust_real su = sf->knots_u[sf->count_u] - sf->knots_u[sf->degree_u];
+                    ust_real sv = sf->knots_v[sf->count_v] - sf->knots_v[sf->degree_v];
+                    (void)usti_face_clamp(sf, &q[k].x, &q[k].y);
+                    if (usti_fabs(x - q[k].x) > su * UST_R(1e-5) ||
+                        usti_fabs(y - q[k].y) > sv * UST_R(1e-5)) {
+                        dev = 1e300;
+                        break;
+                    }
+                }
+                if (ust_nurbs_point(&f->surface, q[k].x, q[k].y, &p) != UST_OK) {
+                    dev = 1e300;
+                    break;
+                }
+                for (j = j0; j < j1 || j == j0; j++) {
+                    double dd = seg_dist(p, mp[base + a + j], mp[base + (a + j + 1u) % lp->count]);
+                    if (dmin < 0 || dd < dmin) {
+                        dmin = dd;
+                    }
+                }
+                dev = dmin > dev ? dmin : dev;
+            }
+            if (dev <= 10 * UST_STEP_CHORD_TOL) {
+                memcpy(&uv[base + a], q, sizeof *q * n);
+                w->pcurve_edges++;
+                if (dev > w->pcurve_dev) {
+                    w->pcurve_dev = dev;
+                }
+            }
+            ust_arena_restore(w->scratch, mk);
+        }
+    }
 }
 
 /* Reverses loop q[0..n-1] keeping q[0] first (q0, q(n-1), ..., q1) and its segments
@@ -1571,10 +1772,6 @@ static ust_status analytic_face(walker *w, ust_face *f, uint32_t si, const xf *t
         w->fatal = ust_arena_oom(w->scratch, w->diag, "step");
         return UST_ENOMEM;
     }
-    if (f->kind == UST_FACE_OFFSET) {
-        *reason = "offset surfaces are not approximated";
-        return UST_EUNSUP;
-    }
     if (f->kind != UST_FACE_PLANE && f->kind != UST_FACE_CYLINDER &&
         f->kind != UST_FACE_CONE && f->kind != UST_FACE_SPHERE && f->kind != UST_FACE_TORUS) {
         *reason = "surface type not supported";
@@ -1602,6 +1799,42 @@ static ust_status analytic_face(walker *w, ust_face *f, uint32_t si, const xf *t
                 return UST_EPARSE;
             }
             r2 *= s;
+        }
+    }
+    if (w->offset != 0) {
+        /* an OFFSET_SURFACE of an elementary surface is one of its kind: exact */
+        double od = w->offset, r0 = f->kind == UST_FACE_TORUS ? r2 : r1;
+        const char *what = NULL;
+        switch (f->kind) {
+        case UST_FACE_PLANE:
+            pf.m[9] += pf.m[2] * od;
+            pf.m[10] += pf.m[5] * od;
+            pf.m[11] += pf.m[8] * od;
+            break;
+        case UST_FACE_CONE:
+            r1 += od / (double)usti_cos((ust_real)half);
+            what = r1 < 0 ? "cone's reference radius" : NULL;
+            break;
+        case UST_FACE_TORUS:
+            r2 += od;
+            what = !(r2 > 0) || !(r2 < r1) ? "torus' minor radius" : NULL;
+            break;
+        default:
+            r1 += od;
+            what = !(r1 > 0) ? (f->kind == UST_FACE_SPHERE ? "sphere's radius"
+                                                          : "cylinder's radius")
+                             : NULL;
+            break;
+        }
+        if (what != NULL) {
+            ust_diag_clear(&d);
+            ust_diag_set(&d, UST_EDEGEN, "the offset by %g mm takes the %s %g mm to %g mm: "
+                                         "the offset surface degenerates or intersects "
+                                         "itself; refused",
+                         od, what, r0, f->kind == UST_FACE_TORUS ? r2 : r1);
+            memcpy(w->why, d.msg, sizeof w->why);
+            *reason = w->why;
+            return UST_EDEGEN;
         }
     }
     pf = xf_mul(t, &pf);
@@ -1867,6 +2100,88 @@ static ust_status analytic_face(walker *w, ust_face *f, uint32_t si, const xf *t
     }
     f->max_projection_mm = dev;
     f->flags |= UST_FACE_PROJECTED;
+    w->radius = f->kind == UST_FACE_CYLINDER ? r1 : 0;
+    return UST_OK;
+}
+
+/* ---- Areas of plane and cylinder faces ------------------------------------------------ */
+
+/* The area of a plane or cylinder face inside its loops as the polylines they are, the
+ * same integral as ust_face_area() (Green's theorem, the closed integral of F dv with
+ * F(u, v) the integral of |S_u x S_v| from u0) but in closed form where the exact NURBS
+ * forms of ust_nurbs_make_plane / _cylinder allow it: a plane is affine in (u, v), so
+ * |S_u x S_v| is one constant J and the area J times the loops' signed polygon area; a
+ * cylinder is theta(u) around (the rational arc's angle, ust_nurbs_arc_angle) and
+ * affine along, so F = r c theta(u) (c = |S_v|, constant) and each segment's share a 1D
+ * integral of the angle alone, 15 angle evaluations where the general path takes 15 x 15
+ * surface evaluations with derivatives. Loops oriented (ust_face_loops_check). */
+typedef struct cyl_seg {
+    ust_real a0, a1;
+    ust_vec2 a, d;
+} cyl_seg;
+
+static ust_status cyl_theta(void *ctx, ust_real s, ust_real *value)
+{
+    const cyl_seg *c = (const cyl_seg *)ctx;
+    *value = ust_nurbs_arc_angle(c->a0, c->a1, c->a.x + s * c->d.x);
+    return UST_OK;
+}
+
+static ust_status plane_cyl_area(const ust_face *f, double r, double *area, ust_diag *diag)
+{
+    const ust_nurbs_surface *sf = &f->surface;
+    ust_real um = (sf->knots_u[sf->degree_u] + sf->knots_u[sf->count_u]) / 2;
+    ust_real vm = (sf->knots_v[sf->degree_v] + sf->knots_v[sf->count_v]) / 2;
+    ust_nurbs_derivs d;
+    usti_ksum sum = {0, 0};
+    ust_real err = 0, scale;
+    uint32_t l, i;
+    cyl_seg c;
+    ust_status st = ust_nurbs_eval(sf, um, vm, 1, &d);
+    if (st != UST_OK) {
+        return ust_diag_set(diag, st, "face %u: the surface cannot be evaluated",
+                            (unsigned)f->id);
+    }
+    c.a0 = sf->knots_u[sf->degree_u];
+    c.a1 = sf->knots_u[sf->count_u];
+    if (f->kind == UST_FACE_PLANE) {
+        scale = usti_v3_len(usti_v3_cross(d.su, d.sv));
+        for (l = 0; l < f->loop_count; l++) {
+            usti_ksum_add(&sum, usti_face_loop_area(f->loops[l].uv, f->loops[l].count));
+        }
+    } else {
+        scale = (ust_real)r * usti_v3_len(d.sv);
+        for (l = 0; l < f->loop_count; l++) {
+            const ust_face_loop *lp = &f->loops[l];
+            for (i = 0; i < lp->count; i++) {
+                ust_vec2 a = lp->uv[i], b = lp->uv[(i + 1u) % lp->count];
+                ust_real I;
+                if (a.y == b.y) {
+                    continue;
+                }
+                c.a = a;
+                c.d.x = b.x - a.x;
+                c.d.y = b.y - a.y;
+                st = usti_gk15(cyl_theta, &c, 0, 1, (ust_real)UST_FACE_AREA_REL,
+                               (ust_real)UST_FACE_AREA_REL * UST_R(1e-3), 16, &I, &err);
+                if (st != UST_OK) {
+                    return ust_diag_set(diag, st, "face %u: the area integral failed (%s)",
+                                        (unsigned)f->id, ust_status_str(st));
+                }
+                usti_ksum_add(&sum, I * c.d.y);
+            }
+        }
+    }
+    sum.s *= scale;
+    if (!usti_isfinite(sum.s)) {
+        return ust_diag_set(diag, UST_ERANGE, "face %u: the area is not finite",
+                            (unsigned)f->id);
+    }
+    if (err * scale > UST_R(1e-6) * usti_fabs(sum.s) + scale * UST_R(1e-12)) {
+        return ust_diag_set(diag, UST_ENOCONV, "face %u: the area integral did not converge",
+                            (unsigned)f->id);
+    }
+    *area = (double)sum.s;
     return UST_OK;
 }
 
@@ -2153,6 +2468,40 @@ static ust_face_kind face_kind_of(uint32_t code)
     return UST_FACE_NURBS;
 }
 
+/* The OFFSET_SURFACE of a B-spline or swept basis (f->surface, in mm): its bilinear
+ * approximation (ust_nurbs_make_offset) replaces it; the largest deviation of the grid
+ * from the offset it samples is recorded in max_projection_mm (the loops' projection
+ * onto it raises it further where they deviate more). Folds and singular normals are
+ * refused with the reason. */
+static ust_status offset_surface(walker *w, ust_face *f, const char **reason)
+{
+    ust_vec3 lo, hi;
+    ust_real dev = 0;
+    ust_nurbs_surface r;
+    ust_diag d;
+    ust_status st;
+    ust_nurbs_ctrl_bbox(&f->surface, &lo, &hi);
+    ust_diag_clear(&d);
+    st = ust_nurbs_make_offset(&f->surface, (ust_real)w->offset,
+                               usti_v3_len(usti_v3_sub(hi, lo)) * (ust_real)UST_STEP_OFFSET_REL,
+                               UST_STEP_OFFSET_GRID, true, &r, &dev, w->out, w->scratch, &d);
+    if (st == UST_ENOMEM) {
+        w->fatal = st;
+        if (w->diag != NULL) {
+            *w->diag = d;
+        }
+        return st;
+    }
+    if (st != UST_OK) {
+        memcpy(w->why, d.msg, sizeof w->why);
+        *reason = w->why;
+        return st;
+    }
+    f->surface = r;
+    f->max_projection_mm = (double)dev;
+    return UST_OK;
+}
+
 /* One face with placement t and unit s (mm per file unit). */
 static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, double s)
 {
@@ -2167,6 +2516,7 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
     uint32_t *loop_np, *loop_seg;
     bool *loop_outer;
     uint32_t nloops = 0;
+    bool offset = false;
     if (w->fill) {
         if (w->nface >= w->cap_face) {
             w->nface++;
@@ -2190,13 +2540,31 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
         /* a RECTANGULAR_TRIMMED_SURFACE(name, basis, u1, u2, v1, v2, usense, vsense): the
          * face's loops bound it anyway; its basis gives the geometry (the sense flags
          * only reverse the parametrisation) */
+        /* an OFFSET_SURFACE(name, basis, distance, self_intersect): its basis's geometry
+         * moved along the basis's normal (distances of nested offsets add) */
         int depth = 0;
-        while (scode == USTI_STEP_RECTANGULAR_TRIMMED_SURFACE && depth++ < 4) {
+        w->offset = 0;
+        while ((scode == USTI_STEP_RECTANGULAR_TRIMMED_SURFACE ||
+                scode == USTI_STEP_OFFSET_SURFACE) && depth++ < 4) {
+            if (scode == USTI_STEP_OFFSET_SURFACE) {
+                double dd;
+                if (!real_of(doc, attr(doc, si, 2), &dd)) {
+                    face_fail(f, UST_EPARSE, "offset surface distance is not a number",
+                              id_of(doc, si));
+                    return;
+                }
+                w->offset += dd * s;
+                offset = true;
+            }
             si = ref_of(doc, attr(doc, si, 1));
             scode = code_of(doc, si);
         }
     }
     f->kind = face_kind_of(scode);
+    if (f->kind == UST_FACE_OFFSET) {
+        face_fail(f, UST_EUNSUP, "offset surface nested deeper than 4", f->surface_id);
+        return;
+    }
     if (si == NONE) {
         face_fail(f, UST_EPARSE, "face without a surface", f->id);
         return;
@@ -2259,6 +2627,13 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     ust_arena_cost(sizeof(ust_face_loop) * nloops);
         if (np > w->max_loop_pts) {
             w->max_loop_pts = np;
+        }
+        if (offset && f->kind != UST_FACE_PLANE && f->kind != UST_FACE_CYLINDER &&
+            f->kind != UST_FACE_CONE && f->kind != UST_FACE_SPHERE &&
+            f->kind != UST_FACE_TORUS) {
+            w->bytes += ust_arena_cost(sizeof(ust_vec3) * UST_STEP_OFFSET_GRID *
+                                       UST_STEP_OFFSET_GRID) +
+                        2 * ust_arena_cost(sizeof(ust_real) * (UST_STEP_OFFSET_GRID + 2));
         }
         if (f->kind == UST_FACE_NURBS) {
             (void)bspline_surface(w, si, t, s, &f->surface, &why);
@@ -2334,7 +2709,17 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     face_fail(f, st, reason, f->surface_id);
                     goto done;
                 }
+                if (offset && (st = offset_surface(w, f, &reason)) != UST_OK) {
+                    if (w->fatal != UST_OK) {
+                        return;
+                    }
+                    face_fail(f, st, reason, f->surface_id);
+                    goto done;
+                }
                 st = project_loops(w, f, mp, uv, np);
+                if (st == UST_OK && !offset) {
+                    pcurve_loops(w, f, si, mp, uv);
+                }
             } else if (f->kind == UST_FACE_TABULATED || f->kind == UST_FACE_REVOLUTION) {
                 st = swept_surface(w, f, si, t, s, mp, np, &reason);
                 if (w->fatal != UST_OK) {
@@ -2344,8 +2729,16 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                     face_fail(f, st, reason, f->surface_id);
                     goto done;
                 }
+                if (offset && (st = offset_surface(w, f, &reason)) != UST_OK) {
+                    if (w->fatal != UST_OK) {
+                        return;
+                    }
+                    face_fail(f, st, reason, f->surface_id);
+                    goto done;
+                }
                 st = project_loops(w, f, mp, uv, np);
             } else {
+                w->radius = 0;
                 st = analytic_face(w, f, si, t, s, mp, &uv, &loops, &nloops, loop_outer, &reason);
             }
             if (w->fatal != UST_OK) {
@@ -2387,13 +2780,21 @@ static void build_face(walker *w, uint32_t fi, uint32_t shell, const xf *t, doub
                 face_fail(f, st, fd.msg, f->id);
                 goto done;
             }
-            if ((st = ust_face_area(f, 0, &area, &fd)) != UST_OK) {
+            if (f->kind == UST_FACE_PLANE || (f->kind == UST_FACE_CYLINDER && w->radius > 0)) {
+                st = plane_cyl_area(f, w->radius, &area, &fd);
+            } else {
+                st = ust_face_area(f, 0, &area, &fd);
+            }
+            if (st != UST_OK) {
                 face_fail(f, st, fd.msg, f->id);
                 goto done;
             }
             f->trimmed_area_mm2 = area;
         }
     done:
+        if (offset) {
+            f->kind = UST_FACE_OFFSET;
+        }
         w->pts = NULL;
         ust_arena_restore(w->scratch, sm);
     }
@@ -2707,8 +3108,16 @@ static ust_status walk(walker *w)
 
 size_t ust_step_faces_scratch_size(const ust_step *doc)
 {
-    size_t n = doc->instance_count + 1u;
-    return ust_arena_cost(sizeof(relation) * n) + ust_arena_cost(sizeof(uint32_t) * n) +
+    size_t n = doc->instance_count + 1u, off = 0;
+    uint32_t i;
+    for (i = 0; i < doc->instance_count && off == 0; i++) {
+        if (doc->instances[i].code == USTI_STEP_OFFSET_SURFACE) {
+            /* an offset's grid and its normals (ust_nurbs_make_offset) */
+            off = 2 * ust_arena_cost(sizeof(ust_vec3) * UST_STEP_OFFSET_GRID *
+                                     UST_STEP_OFFSET_GRID);
+        }
+    }
+    return off + ust_arena_cost(sizeof(relation) * n) + ust_arena_cost(sizeof(uint32_t) * n) +
            2 * ust_arena_cost(n) + ust_arena_cost(sizeof(emitted) * (4 * n + 16)) / 4 +
            ust_arena_cost(sizeof(double) * 3 * (UST_STEP_EDGE_POINTS_MAX + 1)) +
            /* a B-spline edge's curve while it is sampled */
@@ -2837,6 +3246,8 @@ ust_status ust_step_faces(const ust_step *doc, ust_step_model *model, ust_arena 
     m.solid_count = w.solids;
     m.shell_count = w.shells;
     m.placed_count = w.placed;
+    m.pcurve_edges = w.pcurve_edges;
+    m.pcurve_max_dev_mm = w.pcurve_edges > 0 ? w.pcurve_dev : -1;
     *model = m;
     return UST_OK;
 }
