@@ -77,6 +77,16 @@
 #ifndef CG_ETA
 #define CG_ETA UST_R(0.1) /* inexact Newton: residual at most 10% of the gradient */
 #endif
+/* @@ MESH_P99_GOAL: the second stage ends once the blank's p99 of |A2/A3 - 1| is at most
+ * this and the energy falls by less than MESH_GOAL_STALL of itself per Newton step (the
+ * accuracy a blank needs reached: the steps after it buy a little shear at their full
+ * cost). */
+#ifndef MESH_P99_GOAL
+#define MESH_P99_GOAL UST_R(1e-3) /* 0.1 %: the issue-15 target */
+#endif
+#ifndef MESH_GOAL_STALL
+#define MESH_GOAL_STALL UST_R(1e-3)
+#endif
 #define ARMIJO UST_R(1e-4)
 #define BACKTRACK 40 /* halvings of a step */
 #ifdef UST_REAL_FLOAT
@@ -902,12 +912,55 @@ static fv2 pmul(const float *pre, uint32_t v, fv2 r)
     return z;
 }
 
+/* True when the blank x, each component scaled to its part area as the wrapper will, has
+ * p99 of |A2/A3 - 1| at most tau (the nearest-rank 99th percentile: at most n - ceil(0.99 n)
+ * triangles above tau). sum: ncomp (<= nv / 3) temporaries. */
+static bool area_within(const mdev *c, ust_vec2 *sum, ust_real tau)
+{
+    uint32_t t, k;
+    size_t n = 0, over = 0, rank;
+    for (k = 0; k < c->ncomp; k++) {
+        sum[k].x = sum[k].y = 0;
+    }
+    for (t = 0; t < c->nt; t++) {
+        const uint32_t *v = &c->T3[3 * (size_t)t];
+        ust_real A = (ust_real)c->ref[4 * (size_t)t + 3];
+        if (A > 0) {
+            sum[c->comp[t]].x += sarea2(c->x[v[0]], c->x[v[1]], c->x[v[2]]);
+            sum[c->comp[t]].y += A;
+        }
+    }
+    for (k = 0; k < c->ncomp; k++) {
+        sum[k].x = sum[k].x > 0 ? sum[k].y / sum[k].x : 0;
+    }
+    for (t = 0; t < c->nt; t++) {
+        const uint32_t *v = &c->T3[3 * (size_t)t];
+        ust_real A = (ust_real)c->ref[4 * (size_t)t + 3];
+        if (A > 0) {
+            ust_real e = sum[c->comp[t]].x * sarea2(c->x[v[0]], c->x[v[1]], c->x[v[2]]) / A;
+            n++;
+            over += !(usti_fabs(e - 1) <= tau);
+        }
+    }
+    rank = (size_t)usti_floor(UST_R(0.99) * (ust_real)n);
+    if ((ust_real)rank < UST_R(0.99) * (ust_real)n) {
+        rank++;
+    }
+    return over <= n - rank;
+}
+
+#ifdef MESH_TRACE
+void usti_mesh_trace(int stage, int it, double E, double gn, int cg, double s, int p1, int p2,
+                     int p5, int p10);
+#endif
+
 /* One stage of inexact Newton at area weight wa. vec: g, d (NV ust_vec2 each), then r,
  * p, Ap (NV fv2 each). */
 static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
 {
     ust_vec2 *g = (ust_vec2 *)vec, *d = g + c->NV;
     fv2 *r = (fv2 *)(void *)(d + c->NV), *p = r + c->NV, *Ap = p + c->NV;
+    ust_vec2 *sum = (ust_vec2 *)(void *)r; /* after the solve: per-component sums */
     int it, cgmax = MESH_CG;
     uint32_t v, t;
     c->wa = wa;
@@ -946,13 +999,14 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
                 break;
             }
             al = rz / pAp;
-            for (v = 0; v < c->NV; v++) {
+            for (v = 0; v < c->NV; v++) { /* Ap, used, holds the preconditioned residual */
                 fv2 z;
                 d[v].x += al * (ust_real)p[v].x;
                 d[v].y += al * (ust_real)p[v].y;
                 r[v].x -= (float)al * Ap[v].x;
                 r[v].y -= (float)al * Ap[v].y;
                 z = pmul(pre, v, r[v]);
+                Ap[v] = z;
                 nz += (ust_real)(r[v].x * z.x + r[v].y * z.y);
             }
             if (!(nz > CG_ETA * CG_ETA * rz0)) {
@@ -960,9 +1014,8 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
             }
             be = nz / rz;
             for (v = 0; v < c->NV; v++) {
-                fv2 z = pmul(pre, v, r[v]);
-                p[v].x = z.x + (float)be * p[v].x;
-                p[v].y = z.y + (float)be * p[v].y;
+                p[v].x = Ap[v].x + (float)be * p[v].x;
+                p[v].y = Ap[v].y + (float)be * p[v].y;
             }
             rz = nz;
         }
@@ -997,7 +1050,23 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
             c->x[v].y += s * d[v].y;
         }
         c->iters++;
+#ifdef MESH_TRACE
+        {
+            ust_real gn = 0;
+            for (v = 0; v < c->NV; v++) {
+                gn += g[v].x * g[v].x + g[v].y * g[v].y;
+            }
+            usti_mesh_trace(wa > 1, it, (double)E1, (double)usti_sqrt(gn), cg, (double)s,
+                            area_within(c, sum, UST_R(1e-4)), area_within(c, sum, UST_R(2e-4)),
+                            area_within(c, sum, UST_R(5e-4)), area_within(c, sum, UST_R(1e-3)));
+        }
+#endif
         if (!(E - E1 > STALL_REL * E)) {
+            break;
+        }
+        /* the accuracy a blank needs: its area error within the goal, and the shear no
+         * longer falling by more than MESH_GOAL_STALL of the energy per step */
+        if (wa > 1 && !(E - E1 > MESH_GOAL_STALL * E) && area_within(c, sum, MESH_P99_GOAL)) {
             break;
         }
     }
@@ -1167,33 +1236,47 @@ static bool given_start(mdev *c)
 
 /* ---- The conformal start of a steep part ------------------------------------------------ */
 
-/* Triangle t's conformality rows (Lévy et al. 2002, least squares conformal maps): in a
- * frame of its own plane (counter-clockwise), W_j = z_{j+2} - z_{j+1} over sqrt(2 A); the
- * residual sum_j W_j (u_j + i v_j) is zero for a map that keeps the triangle's shape and
- * orientation. False for a degenerate triangle. */
-static bool lscm_rows(const mdev *c, uint32_t t, ust_real wr[3], ust_real wi[3])
+/* Triangle t's frame for its conformality rows (Lévy et al. 2002, least squares conformal
+ * maps): in a frame of its own plane (counter-clockwise), corner 0 at the origin, corner 1
+ * on +x, all over sqrt(2 A): x1, x2, y2 into c->hm (its 4 floats per triangle are free
+ * before the minimisation), and 1 in the fourth (0: degenerate, no rows). Computed once:
+ * the conjugate gradients read it every iteration. */
+static void lscm_frame(const mdev *c, uint32_t t)
 {
     const uint32_t *tv = &c->tri[3 * (size_t)t];
     ust_vec3 a = c->P[tv[0]], e1 = usti_v3_sub(c->P[tv[1]], a), e2 = usti_v3_sub(c->P[tv[2]], a);
     ust_vec3 n = usti_v3_cross(e1, e2), f1, f2;
-    ust_real l1 = usti_v3_len(e1), A2 = usti_v3_len(n), s, x[3], y[3];
-    int j;
+    ust_real l1 = usti_v3_len(e1), A2 = usti_v3_len(n), s;
+    float *h = &c->hm[HM * (size_t)t];
     if (!(c->ref[4 * (size_t)t + 3] > 0) || !(l1 > 0) || !(A2 > 0)) {
-        return false;
+        h[0] = h[1] = h[2] = h[3] = 0;
+        return;
     }
     f1 = usti_v3_scale(e1, 1 / l1);
     f2 = usti_v3_scale(usti_v3_cross(n, e1), 1 / (A2 * l1));
-    x[0] = y[0] = 0;
-    x[1] = l1;
-    y[1] = 0;
-    x[2] = usti_v3_dot(e2, f1);
-    y[2] = usti_v3_dot(e2, f2);
     s = 1 / usti_sqrt(A2);
-    for (j = 0; j < 3; j++) {
-        int p = (j + 2) % 3, q = (j + 1) % 3;
-        wr[j] = (x[p] - x[q]) * s;
-        wi[j] = (y[p] - y[q]) * s;
+    h[0] = (float)(l1 * s);
+    h[1] = (float)(usti_v3_dot(e2, f1) * s);
+    h[2] = (float)(usti_v3_dot(e2, f2) * s);
+    h[3] = 1;
+}
+
+/* Triangle t's rows from its cached frame: W_j = z_{j+2} - z_{j+1}; the residual
+ * sum_j W_j (u_j + i v_j) is zero for a map that keeps the triangle's shape and
+ * orientation. False for a degenerate triangle. */
+static bool lscm_rows(const mdev *c, uint32_t t, ust_real wr[3], ust_real wi[3])
+{
+    const float *h = &c->hm[HM * (size_t)t];
+    ust_real x1 = (ust_real)h[0], x2 = (ust_real)h[1], y2 = (ust_real)h[2];
+    if (h[3] == 0) {
+        return false;
     }
+    wr[0] = x2 - x1;
+    wi[0] = y2;
+    wr[1] = -x2;
+    wi[1] = -y2;
+    wr[2] = x1;
+    wi[2] = 0;
     return true;
 }
 
@@ -1263,6 +1346,9 @@ static bool lscm_start(mdev *c, const uint32_t *outl, ust_vec2 *vec, ust_real *d
     }
     /* preconditioner: the diagonal of M */
     memset(dg, 0, (size_t)c->nv * sizeof(ust_real));
+    for (t = 0; t < c->nt; t++) {
+        lscm_frame(c, t);
+    }
     for (t = 0; t < c->nt; t++) {
         const uint32_t *tv = &c->tri[3 * (size_t)t];
         ust_real wr[3], wi[3];
