@@ -77,15 +77,17 @@
 #ifndef CG_ETA
 #define CG_ETA UST_R(0.1) /* inexact Newton: residual at most 10% of the gradient */
 #endif
-/* @@ MESH_P99_GOAL: the second stage ends once the blank's p99 of |A2/A3 - 1| is at most
- * this and the energy falls by less than MESH_GOAL_STALL of itself per Newton step (the
- * accuracy a blank needs reached: the steps after it buy a little shear at their full
- * cost). */
+/* @@ MESH_P99_GOAL: the second stage ends once the blank's p99 of |A2/A3 - 1| (each
+ * component scaled to its part area, as returned) is at most this and the energy falls by
+ * less than MESH_GOAL_STALL of itself per Newton step: the accuracy a blank needs is
+ * reached, and the steps after it buy a little shear at their full cost (on the hood at
+ * 20 k triangles, 41 more steps for 7 % less energy, a shear strain about 3 % lower
+ * relative, 0.03 % absolute). */
 #ifndef MESH_P99_GOAL
 #define MESH_P99_GOAL UST_R(1e-3) /* 0.1 %: the issue-15 target */
 #endif
 #ifndef MESH_GOAL_STALL
-#define MESH_GOAL_STALL UST_R(1e-3)
+#define MESH_GOAL_STALL UST_R(1e-2)
 #endif
 #define ARMIJO UST_R(1e-4)
 #define BACKTRACK 40 /* halvings of a step */
