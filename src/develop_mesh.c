@@ -816,34 +816,52 @@ static bool model(const mdev *c, uint32_t t, ust_real cw[3], ust_real *beta, ust
 }
 
 /* y = H p (the model cached by precond(): cw[3] and sqrt(beta); grad l from x, which the
- * conjugate gradients do not move), plus eps p. */
-static void hess_apply(const mdev *c, const fv2 *p, fv2 *y, ust_real eps)
+ * conjugate gradients do not move), plus eps p; returns p . y. */
+static ust_real hess_apply(const mdev *c, const fv2 *p, fv2 *y, ust_real eps)
 {
     uint32_t t;
+    ust_real pap = 0;
     memset(y, 0, (size_t)c->NV * sizeof(fv2));
     for (t = 0; t < c->NT; t++) {
+        /* each corner's p, x and y once, in registers: y_k += sum over the edges at k of
+         * cw (p_k - p_other) + s sqrt(beta) grad_k l, s = sqrt(beta) grad l . p */
         const uint32_t *v = &c->T3[3 * (size_t)t];
         const float *h = &c->hm[HM * (size_t)t];
-        float s = 0, hx[3], hy[3];
-        int k;
-        if (h[3] == 0 && h[0] == 0 && h[1] == 0 && h[2] == 0) {
+        fv2 q0, q1, q2, e0, e1, e2;
+        float sb = h[3], w0 = h[0], w1 = h[1], w2 = h[2], hx0, hy0, hx1, hy1, hx2, hy2, s;
+        ust_vec2 x0, x1, x2;
+        uint32_t a0 = v[0], a1 = v[1], a2 = v[2];
+        if (sb == 0 && w0 == 0 && w1 == 0 && w2 == 0) {
             continue;
         }
-        for (k = 0; k < 3; k++) {
-            uint32_t i = v[(k + 1) % 3], j = v[(k + 2) % 3];
-            float cw = h[k], dx = p[i].x - p[j].x, dy = p[i].y - p[j].y;
-            y[i].x += cw * dx;
-            y[i].y += cw * dy;
-            y[j].x -= cw * dx;
-            y[j].y -= cw * dy;
-            hx[k] = h[3] * (float)(UST_R(0.5) * (c->x[i].y - c->x[j].y));
-            hy[k] = h[3] * (float)(UST_R(0.5) * (c->x[j].x - c->x[i].x));
-            s += hx[k] * p[v[k]].x + hy[k] * p[v[k]].y;
-        }
-        for (k = 0; k < 3; k++) {
-            y[v[k]].x += s * hx[k];
-            y[v[k]].y += s * hy[k];
-        }
+        q0 = p[a0];
+        q1 = p[a1];
+        q2 = p[a2];
+        x0 = c->x[a0];
+        x1 = c->x[a1];
+        x2 = c->x[a2];
+        /* sqrt(beta) grad l at each corner (the opposite edge turned; differences taken in
+         * full precision: tiny triangles far from the origin) */
+        hx0 = sb * (float)(UST_R(0.5) * (x1.y - x2.y));
+        hy0 = sb * (float)(UST_R(0.5) * (x2.x - x1.x));
+        hx1 = sb * (float)(UST_R(0.5) * (x2.y - x0.y));
+        hy1 = sb * (float)(UST_R(0.5) * (x0.x - x2.x));
+        hx2 = sb * (float)(UST_R(0.5) * (x0.y - x1.y));
+        hy2 = sb * (float)(UST_R(0.5) * (x1.x - x0.x));
+        s = hx0 * q0.x + hy0 * q0.y + hx1 * q1.x + hy1 * q1.y + hx2 * q2.x + hy2 * q2.y;
+        /* edge k joins the two corners other than k */
+        e0.x = w0 * (q1.x - q2.x);
+        e0.y = w0 * (q1.y - q2.y);
+        e1.x = w1 * (q2.x - q0.x);
+        e1.y = w1 * (q2.y - q0.y);
+        e2.x = w2 * (q0.x - q1.x);
+        e2.y = w2 * (q0.y - q1.y);
+        y[a0].x += e2.x - e1.x + s * hx0;
+        y[a0].y += e2.y - e1.y + s * hy0;
+        y[a1].x += e0.x - e2.x + s * hx1;
+        y[a1].y += e0.y - e2.y + s * hy1;
+        y[a2].x += e1.x - e0.x + s * hx2;
+        y[a2].y += e1.y - e0.y + s * hy2;
     }
     for (t = 0; t < c->NV; t++) {
         if (c->mask[t] == 2) {
@@ -851,8 +869,10 @@ static void hess_apply(const mdev *c, const fv2 *p, fv2 *y, ust_real eps)
         } else {
             y[t].x += (float)eps * p[t].x;
             y[t].y += (float)eps * p[t].y;
+            pap += (ust_real)(p[t].x * y[t].x + p[t].y * y[t].y);
         }
     }
+    return pap;
 }
 
 /* Caches the model of every triangle (c->hm) and stores the inverse 2x2 diagonal blocks of
@@ -992,11 +1012,8 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
             break;
         }
         for (cg = 0; cg < cgmax; cg++) {
-            ust_real pAp = 0, al, nz = 0, be;
-            hess_apply(c, p, Ap, eps);
-            for (v = 0; v < c->NV; v++) {
-                pAp += (ust_real)(p[v].x * Ap[v].x + p[v].y * Ap[v].y);
-            }
+            ust_real pAp, al, nz = 0, be;
+            pAp = hess_apply(c, p, Ap, eps);
             if (!(pAp > 0)) {
                 break;
             }
