@@ -256,12 +256,16 @@ UST_API size_t ust_develop_mesh_scratch_size(uint32_t vertex_count, uint32_t tri
  * vertex, so the component becomes a disc. The start is the part's projection onto the
  * blank plane where that is a shallow one-to-one map (every triangle at most 60 degrees
  * to the plane and positive in it, the hole fans too, no two boundary edges crossing:
- * a flat or shallow part starts at or near its answer); otherwise Floater's barycentric
- * embedding (positive mean-value weights, symmetrised) with the outline on a circle by
- * arc length: provably free of inverted triangles. Then the energy of the robust grid
- * method (MIPS shear plus an area penalty, develop_robust.c) is minimised by inexact
- * Newton steps (a positive semi-definite model of its Hessian, conjugate gradients) with a
- * free outline; every step is capped below the first root of any triangle's area along the
+ * a flat or shallow part starts at or near its answer); otherwise the least squares
+ * conformal map (two outline vertices pinned) if it is one-to-one by the same test;
+ * otherwise Floater's barycentric embedding (positive mean-value weights, symmetrised)
+ * with the outline on a circle by arc length: provably free of inverted triangles. Then
+ * the energy of the robust grid method (MIPS shear plus an area penalty, develop_robust.c)
+ * is minimised by inexact Newton steps (a positive semi-definite model of its Hessian,
+ * block-Jacobi conjugate gradients) with a free outline, in two stages (area weight 1,
+ * then 1000); the second ends when the energy stalls, at its step cap, or as soon as the
+ * blank is accurate enough: p99 of |A2/A3 - 1| at most 0.1 % (the issue-15 target) and
+ * the energy falling by less than 1 % per step. Every step is capped below the first root of any triangle's area along the
  * step (a quadratic in the step length) and accepted only if no triangle, real or virtual,
  * lost its orientation: the blank never folds, and holes stay holes (their fan stays
  * embedded). Each component is then scaled to its exact part area, mirrored to be seen
@@ -286,7 +290,9 @@ UST_API size_t ust_develop_mesh_scratch_size(uint32_t vertex_count, uint32_t tri
  * `scratch` is smaller than its *_size(). On error *b is untouched, `out` as at entry;
  * `scratch` is always restored. `diag` (may be NULL) gets a message.
  * Memory: out <= ust_develop_mesh_out_size(V, T), scratch <= ust_develop_mesh_scratch_size.
- * Time: O(T^1.5) (a bounded number of Newton steps, each a conjugate-gradient solve).
+ * Time: O(T^1.5) (a bounded number of Newton steps, each a conjugate-gradient solve of at
+ * most 100 iterations, 100 sqrt(V / 20000) above 20000 vertices, at most 400); on the hood
+ * about 15 microseconds per triangle at 3 k and 20 k triangles, 35 at 200 k.
  */
 UST_API ust_status ust_develop_mesh(const ust_mesh *mesh, const ust_develop_opts *o,
                                     ust_mesh_blank *b, ust_arena *out, ust_arena *scratch,

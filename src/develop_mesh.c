@@ -38,7 +38,10 @@
  *    energy decreases enough (Armijo) and no triangle (degenerate and virtual ones
  *    included) is anything but counter-clockwise. A step that cannot be accepted ends the
  *    stage. Two stages, w = 1 (shape, well conditioned) then w = 1000 (the robust
- *    method's polishing weight: per-triangle area errors about 1e-3).
+ *    method's polishing weight: per-triangle area errors about 1e-3). The second also
+ *    ends once the blank is accurate enough (MESH_P99_GOAL): the conjugate gradients run
+ *    at their cap on most parts, each step buying less, and the steps after the accuracy
+ *    is reached cost as much as those before it.
  * The blank is then scaled per component to its exact part area (a uniform scale keeps
  * every orientation).
  *
