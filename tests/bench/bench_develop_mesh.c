@@ -1,6 +1,7 @@
 /* Benchmark of the mesh development (ust_develop_mesh): time and arena memory per triangle
  * on the hood as a triangle mesh, 2 (s - 1)^2 triangles for s = 40, 100 (20 k triangles)
- * and 317 (200 k), against the grid path (ust_develop) on the same grid.
+ * and 317 (200 k), and on the dome at s = 100 and 317, against the grid path (ust_develop)
+ * on the same grid.
  * SPDX-License-Identifier: MIT
  * Targets (issue 15): at most 128 peak arena bytes per triangle (out and scratch high water
  * of the call, the mesh itself not counted); at 200 k triangles at least 20x faster than
@@ -12,8 +13,9 @@
 
 #define PI_B 3.14159265358979323846
 
-/* The hood (as bench_develop.c) as an s x s grid and as its mesh. */
-static int hood_mesh(ust_arena *a, uint32_t s, ust_grid *g, ust_mesh *me)
+/* The hood (as bench_develop.c; dome 0) or the dome (sphere R 150 over 120 x 120 mm, as
+ * bench_thesis.c; dome 1) as an s x s grid and as its mesh. */
+static int hood_mesh(ust_arena *a, uint32_t s, int dome, ust_grid *g, ust_mesh *me)
 {
     uint32_t i, j, t = 0;
     g->pos = UST_NEW(a, ust_vec3, (size_t)s * s);
@@ -25,10 +27,15 @@ static int hood_mesh(ust_arena *a, uint32_t s, ust_grid *g, ust_mesh *me)
         for (j = 0; j < s; j++) {
             double x = -400.0 + 800.0 * i / (s - 1), y = -250.0 + 500.0 * j / (s - 1);
             ust_vec3 *p = &g->pos[(size_t)i * s + j];
+            if (dome) {
+                x = -60.0 + 120.0 * i / (s - 1);
+                y = -60.0 + 120.0 * j / (s - 1);
+            }
             p->x = (ust_real)x;
             p->y = (ust_real)y;
-            p->z = (ust_real)(60.0 * ust_port_cos(PI_B * x / 800.0) *
-                              ust_port_cos(PI_B * y / 500.0));
+            p->z = dome ? (ust_real)(ust_port_sqrt(150.0 * 150.0 - x * x - y * y) - 100)
+                        : (ust_real)(60.0 * ust_port_cos(PI_B * x / 800.0) *
+                                     ust_port_cos(PI_B * y / 500.0));
         }
     }
     for (i = 0; i + 1 < s; i++) {
@@ -90,11 +97,12 @@ static void run_grid(void *ctx)
 
 void bench_develop_mesh(ustb *b)
 {
-    static const uint32_t sizes[] = {40, 100, 317};
+    static const uint32_t sizes[] = {40, 100, 317, 100, 317};
     double bpt_max = 0;
     size_t k;
     for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
         uint32_t s = sizes[k];
+        int dome = k >= 3;
         ust_arena_mark mg = ust_arena_save(&b->out);
         ust_grid g;
         ust_mesh me;
@@ -102,7 +110,7 @@ void bench_develop_mesh(ustb *b)
         double sec, gsec, T, bpt;
         size_t peak;
         char name[64], note[128];
-        if (!hood_mesh(&b->out, s, &g, &me) ||
+        if (!hood_mesh(&b->out, s, dome, &g, &me) ||
             ust_arena_remaining(&b->out) < ust_develop_mesh_out_size(me.vertex_count,
                                                                      me.triangle_count) ||
             ust_arena_remaining(&b->scratch) <
@@ -135,7 +143,8 @@ void bench_develop_mesh(ustb *b)
         }
         bpt = (double)peak / T;
         bpt_max = bpt > bpt_max ? bpt : bpt_max;
-        snprintf(name, sizeof name, "mesh hood %u tri", (unsigned)me.triangle_count);
+        snprintf(name, sizeof name, "mesh %s %u tri", dome ? "dome" : "hood",
+                 (unsigned)me.triangle_count);
         snprintf(note, sizeof note,
                  "per triangle; p99 %.2e flipped %zu; %.0fx the grid path's %.1f ms",
                  (double)r.b.tri_err_p99, r.b.flipped_triangles, sec / gsec, gsec * 1e3);
