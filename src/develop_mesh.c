@@ -974,10 +974,6 @@ static bool area_within(const mdev *c, ust_vec2 *sum, ust_real tau)
     return over <= n - rank;
 }
 
-#ifdef MESH_TRACE
-void usti_mesh_trace(int stage, int it, double E, double gn, int cg, double s, int p1, int p2,
-                     int p5, int p10);
-#endif
 
 /* One stage of inexact Newton at area weight wa. vec: g, d (NV ust_vec2 each), then r,
  * p, Ap (NV fv2 each). */
@@ -1072,17 +1068,6 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
             c->x[v].y += s * d[v].y;
         }
         c->iters++;
-#ifdef MESH_TRACE
-        {
-            ust_real gn = 0;
-            for (v = 0; v < c->NV; v++) {
-                gn += g[v].x * g[v].x + g[v].y * g[v].y;
-            }
-            usti_mesh_trace(wa > 1, it, (double)E1, (double)usti_sqrt(gn), cg, (double)s,
-                            area_within(c, sum, UST_R(1e-4)), area_within(c, sum, UST_R(2e-4)),
-                            area_within(c, sum, UST_R(5e-4)), area_within(c, sum, UST_R(1e-3)));
-        }
-#endif
         if (!(E - E1 > STALL_REL * E)) {
             break;
         }
