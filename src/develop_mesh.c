@@ -38,7 +38,10 @@
  *    energy decreases enough (Armijo) and no triangle (degenerate and virtual ones
  *    included) is anything but counter-clockwise. A step that cannot be accepted ends the
  *    stage. Two stages, w = 1 (shape, well conditioned) then w = 1000 (the robust
- *    method's polishing weight: per-triangle area errors about 1e-3).
+ *    method's polishing weight: per-triangle area errors about 1e-3). The second also
+ *    ends once the blank is accurate enough (MESH_P99_GOAL): the conjugate gradients run
+ *    at their cap on most parts, each step buying less, and the steps after the accuracy
+ *    is reached cost as much as those before it.
  * The blank is then scaled per component to its exact part area (a uniform scale keeps
  * every orientation).
  *
@@ -76,6 +79,18 @@
 #endif
 #ifndef CG_ETA
 #define CG_ETA UST_R(0.1) /* inexact Newton: residual at most 10% of the gradient */
+#endif
+/* @@ MESH_P99_GOAL: the second stage ends once the blank's p99 of |A2/A3 - 1| (each
+ * component scaled to its part area, as returned) is at most this and the energy falls by
+ * less than MESH_GOAL_STALL of itself per Newton step: the accuracy a blank needs is
+ * reached, and the steps after it buy a little shear at their full cost (on the hood at
+ * 20 k triangles, 41 more steps for 7 % less energy, a shear strain about 3 % lower
+ * relative, 0.03 % absolute). */
+#ifndef MESH_P99_GOAL
+#define MESH_P99_GOAL UST_R(1e-3) /* 0.1 %: the issue-15 target */
+#endif
+#ifndef MESH_GOAL_STALL
+#define MESH_GOAL_STALL UST_R(1e-2)
 #endif
 #define ARMIJO UST_R(1e-4)
 #define BACKTRACK 40 /* halvings of a step */
@@ -804,34 +819,52 @@ static bool model(const mdev *c, uint32_t t, ust_real cw[3], ust_real *beta, ust
 }
 
 /* y = H p (the model cached by precond(): cw[3] and sqrt(beta); grad l from x, which the
- * conjugate gradients do not move), plus eps p. */
-static void hess_apply(const mdev *c, const fv2 *p, fv2 *y, ust_real eps)
+ * conjugate gradients do not move), plus eps p; returns p . y. */
+static ust_real hess_apply(const mdev *c, const fv2 *p, fv2 *y, ust_real eps)
 {
     uint32_t t;
+    ust_real pap = 0;
     memset(y, 0, (size_t)c->NV * sizeof(fv2));
     for (t = 0; t < c->NT; t++) {
+        /* each corner's p, x and y once, in registers: y_k += sum over the edges at k of
+         * cw (p_k - p_other) + s sqrt(beta) grad_k l, s = sqrt(beta) grad l . p */
         const uint32_t *v = &c->T3[3 * (size_t)t];
         const float *h = &c->hm[HM * (size_t)t];
-        float s = 0, hx[3], hy[3];
-        int k;
-        if (h[3] == 0 && h[0] == 0 && h[1] == 0 && h[2] == 0) {
+        fv2 q0, q1, q2, e0, e1, e2;
+        float sb = h[3], w0 = h[0], w1 = h[1], w2 = h[2], hx0, hy0, hx1, hy1, hx2, hy2, s;
+        ust_vec2 x0, x1, x2;
+        uint32_t a0 = v[0], a1 = v[1], a2 = v[2];
+        if (sb == 0 && w0 == 0 && w1 == 0 && w2 == 0) {
             continue;
         }
-        for (k = 0; k < 3; k++) {
-            uint32_t i = v[(k + 1) % 3], j = v[(k + 2) % 3];
-            float cw = h[k], dx = p[i].x - p[j].x, dy = p[i].y - p[j].y;
-            y[i].x += cw * dx;
-            y[i].y += cw * dy;
-            y[j].x -= cw * dx;
-            y[j].y -= cw * dy;
-            hx[k] = h[3] * (float)(UST_R(0.5) * (c->x[i].y - c->x[j].y));
-            hy[k] = h[3] * (float)(UST_R(0.5) * (c->x[j].x - c->x[i].x));
-            s += hx[k] * p[v[k]].x + hy[k] * p[v[k]].y;
-        }
-        for (k = 0; k < 3; k++) {
-            y[v[k]].x += s * hx[k];
-            y[v[k]].y += s * hy[k];
-        }
+        q0 = p[a0];
+        q1 = p[a1];
+        q2 = p[a2];
+        x0 = c->x[a0];
+        x1 = c->x[a1];
+        x2 = c->x[a2];
+        /* sqrt(beta) grad l at each corner (the opposite edge turned; differences taken in
+         * full precision: tiny triangles far from the origin) */
+        hx0 = sb * (float)(UST_R(0.5) * (x1.y - x2.y));
+        hy0 = sb * (float)(UST_R(0.5) * (x2.x - x1.x));
+        hx1 = sb * (float)(UST_R(0.5) * (x2.y - x0.y));
+        hy1 = sb * (float)(UST_R(0.5) * (x0.x - x2.x));
+        hx2 = sb * (float)(UST_R(0.5) * (x0.y - x1.y));
+        hy2 = sb * (float)(UST_R(0.5) * (x1.x - x0.x));
+        s = hx0 * q0.x + hy0 * q0.y + hx1 * q1.x + hy1 * q1.y + hx2 * q2.x + hy2 * q2.y;
+        /* edge k joins the two corners other than k */
+        e0.x = w0 * (q1.x - q2.x);
+        e0.y = w0 * (q1.y - q2.y);
+        e1.x = w1 * (q2.x - q0.x);
+        e1.y = w1 * (q2.y - q0.y);
+        e2.x = w2 * (q0.x - q1.x);
+        e2.y = w2 * (q0.y - q1.y);
+        y[a0].x += e2.x - e1.x + s * hx0;
+        y[a0].y += e2.y - e1.y + s * hy0;
+        y[a1].x += e0.x - e2.x + s * hx1;
+        y[a1].y += e0.y - e2.y + s * hy1;
+        y[a2].x += e1.x - e0.x + s * hx2;
+        y[a2].y += e1.y - e0.y + s * hy2;
     }
     for (t = 0; t < c->NV; t++) {
         if (c->mask[t] == 2) {
@@ -839,8 +872,10 @@ static void hess_apply(const mdev *c, const fv2 *p, fv2 *y, ust_real eps)
         } else {
             y[t].x += (float)eps * p[t].x;
             y[t].y += (float)eps * p[t].y;
+            pap += (ust_real)(p[t].x * y[t].x + p[t].y * y[t].y);
         }
     }
+    return pap;
 }
 
 /* Caches the model of every triangle (c->hm) and stores the inverse 2x2 diagonal blocks of
@@ -902,12 +937,51 @@ static fv2 pmul(const float *pre, uint32_t v, fv2 r)
     return z;
 }
 
+/* True when the blank x, each component scaled to its part area as the wrapper will, has
+ * p99 of |A2/A3 - 1| at most tau (the nearest-rank 99th percentile: at most n - ceil(0.99 n)
+ * triangles above tau). sum: ncomp (<= nv / 3) temporaries. */
+static bool area_within(const mdev *c, ust_vec2 *sum, ust_real tau)
+{
+    uint32_t t, k;
+    size_t n = 0, over = 0, rank;
+    for (k = 0; k < c->ncomp; k++) {
+        sum[k].x = sum[k].y = 0;
+    }
+    for (t = 0; t < c->nt; t++) {
+        const uint32_t *v = &c->T3[3 * (size_t)t];
+        ust_real A = (ust_real)c->ref[4 * (size_t)t + 3];
+        if (A > 0) {
+            sum[c->comp[t]].x += sarea2(c->x[v[0]], c->x[v[1]], c->x[v[2]]);
+            sum[c->comp[t]].y += A;
+        }
+    }
+    for (k = 0; k < c->ncomp; k++) {
+        sum[k].x = sum[k].x > 0 ? sum[k].y / sum[k].x : 0;
+    }
+    for (t = 0; t < c->nt; t++) {
+        const uint32_t *v = &c->T3[3 * (size_t)t];
+        ust_real A = (ust_real)c->ref[4 * (size_t)t + 3];
+        if (A > 0) {
+            ust_real e = sum[c->comp[t]].x * sarea2(c->x[v[0]], c->x[v[1]], c->x[v[2]]) / A;
+            n++;
+            over += !(usti_fabs(e - 1) <= tau);
+        }
+    }
+    rank = (size_t)usti_floor(UST_R(0.99) * (ust_real)n);
+    if ((ust_real)rank < UST_R(0.99) * (ust_real)n) {
+        rank++;
+    }
+    return over <= n - rank;
+}
+
+
 /* One stage of inexact Newton at area weight wa. vec: g, d (NV ust_vec2 each), then r,
  * p, Ap (NV fv2 each). */
 static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
 {
     ust_vec2 *g = (ust_vec2 *)vec, *d = g + c->NV;
     fv2 *r = (fv2 *)(void *)(d + c->NV), *p = r + c->NV, *Ap = p + c->NV;
+    ust_vec2 *sum = (ust_vec2 *)(void *)r; /* after the solve: per-component sums */
     int it, cgmax = MESH_CG;
     uint32_t v, t;
     c->wa = wa;
@@ -937,22 +1011,20 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
             break;
         }
         for (cg = 0; cg < cgmax; cg++) {
-            ust_real pAp = 0, al, nz = 0, be;
-            hess_apply(c, p, Ap, eps);
-            for (v = 0; v < c->NV; v++) {
-                pAp += (ust_real)(p[v].x * Ap[v].x + p[v].y * Ap[v].y);
-            }
+            ust_real pAp, al, nz = 0, be;
+            pAp = hess_apply(c, p, Ap, eps);
             if (!(pAp > 0)) {
                 break;
             }
             al = rz / pAp;
-            for (v = 0; v < c->NV; v++) {
+            for (v = 0; v < c->NV; v++) { /* Ap, used, holds the preconditioned residual */
                 fv2 z;
                 d[v].x += al * (ust_real)p[v].x;
                 d[v].y += al * (ust_real)p[v].y;
                 r[v].x -= (float)al * Ap[v].x;
                 r[v].y -= (float)al * Ap[v].y;
                 z = pmul(pre, v, r[v]);
+                Ap[v] = z;
                 nz += (ust_real)(r[v].x * z.x + r[v].y * z.y);
             }
             if (!(nz > CG_ETA * CG_ETA * rz0)) {
@@ -960,9 +1032,8 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
             }
             be = nz / rz;
             for (v = 0; v < c->NV; v++) {
-                fv2 z = pmul(pre, v, r[v]);
-                p[v].x = z.x + (float)be * p[v].x;
-                p[v].y = z.y + (float)be * p[v].y;
+                p[v].x = Ap[v].x + (float)be * p[v].x;
+                p[v].y = Ap[v].y + (float)be * p[v].y;
             }
             rz = nz;
         }
@@ -998,6 +1069,11 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
         }
         c->iters++;
         if (!(E - E1 > STALL_REL * E)) {
+            break;
+        }
+        /* the accuracy a blank needs: its area error within the goal, and the shear no
+         * longer falling by more than MESH_GOAL_STALL of the energy per step */
+        if (wa > 1 && !(E - E1 > MESH_GOAL_STALL * E) && area_within(c, sum, MESH_P99_GOAL)) {
             break;
         }
     }
@@ -1167,33 +1243,47 @@ static bool given_start(mdev *c)
 
 /* ---- The conformal start of a steep part ------------------------------------------------ */
 
-/* Triangle t's conformality rows (Lévy et al. 2002, least squares conformal maps): in a
- * frame of its own plane (counter-clockwise), W_j = z_{j+2} - z_{j+1} over sqrt(2 A); the
- * residual sum_j W_j (u_j + i v_j) is zero for a map that keeps the triangle's shape and
- * orientation. False for a degenerate triangle. */
-static bool lscm_rows(const mdev *c, uint32_t t, ust_real wr[3], ust_real wi[3])
+/* Triangle t's frame for its conformality rows (Lévy et al. 2002, least squares conformal
+ * maps): in a frame of its own plane (counter-clockwise), corner 0 at the origin, corner 1
+ * on +x, all over sqrt(2 A): x1, x2, y2 into c->hm (its 4 floats per triangle are free
+ * before the minimisation), and 1 in the fourth (0: degenerate, no rows). Computed once:
+ * the conjugate gradients read it every iteration. */
+static void lscm_frame(const mdev *c, uint32_t t)
 {
     const uint32_t *tv = &c->tri[3 * (size_t)t];
     ust_vec3 a = c->P[tv[0]], e1 = usti_v3_sub(c->P[tv[1]], a), e2 = usti_v3_sub(c->P[tv[2]], a);
     ust_vec3 n = usti_v3_cross(e1, e2), f1, f2;
-    ust_real l1 = usti_v3_len(e1), A2 = usti_v3_len(n), s, x[3], y[3];
-    int j;
+    ust_real l1 = usti_v3_len(e1), A2 = usti_v3_len(n), s;
+    float *h = &c->hm[HM * (size_t)t];
     if (!(c->ref[4 * (size_t)t + 3] > 0) || !(l1 > 0) || !(A2 > 0)) {
-        return false;
+        h[0] = h[1] = h[2] = h[3] = 0;
+        return;
     }
     f1 = usti_v3_scale(e1, 1 / l1);
     f2 = usti_v3_scale(usti_v3_cross(n, e1), 1 / (A2 * l1));
-    x[0] = y[0] = 0;
-    x[1] = l1;
-    y[1] = 0;
-    x[2] = usti_v3_dot(e2, f1);
-    y[2] = usti_v3_dot(e2, f2);
     s = 1 / usti_sqrt(A2);
-    for (j = 0; j < 3; j++) {
-        int p = (j + 2) % 3, q = (j + 1) % 3;
-        wr[j] = (x[p] - x[q]) * s;
-        wi[j] = (y[p] - y[q]) * s;
+    h[0] = (float)(l1 * s);
+    h[1] = (float)(usti_v3_dot(e2, f1) * s);
+    h[2] = (float)(usti_v3_dot(e2, f2) * s);
+    h[3] = 1;
+}
+
+/* Triangle t's rows from its cached frame: W_j = z_{j+2} - z_{j+1}; the residual
+ * sum_j W_j (u_j + i v_j) is zero for a map that keeps the triangle's shape and
+ * orientation. False for a degenerate triangle. */
+static bool lscm_rows(const mdev *c, uint32_t t, ust_real wr[3], ust_real wi[3])
+{
+    const float *h = &c->hm[HM * (size_t)t];
+    ust_real x1 = (ust_real)h[0], x2 = (ust_real)h[1], y2 = (ust_real)h[2];
+    if (h[3] == 0) {
+        return false;
     }
+    wr[0] = x2 - x1;
+    wi[0] = y2;
+    wr[1] = -x2;
+    wi[1] = -y2;
+    wr[2] = x1;
+    wi[2] = 0;
     return true;
 }
 
@@ -1263,6 +1353,9 @@ static bool lscm_start(mdev *c, const uint32_t *outl, ust_vec2 *vec, ust_real *d
     }
     /* preconditioner: the diagonal of M */
     memset(dg, 0, (size_t)c->nv * sizeof(ust_real));
+    for (t = 0; t < c->nt; t++) {
+        lscm_frame(c, t);
+    }
     for (t = 0; t < c->nt; t++) {
         const uint32_t *tv = &c->tri[3 * (size_t)t];
         ust_real wr[3], wi[3];
