@@ -1891,11 +1891,13 @@ for w in words:
 print("ok")
 PYEOF
     for spec in "hood 40x40 -none" "pan 24x24 99th%percentile" "s_shape 20x20 no%single%punch%direction" \
-        "cup 40x40 parallel%to%the%punch" "trimmed 10x10 trimmed%surface"; do
+        "cup 40x40 parallel%to%the%punch" "trimmed 10x10 trimmed%surface --surface=7"; do
         # shellcheck disable=SC2086
         set -- $spec
         begin "report: $1.igs --grid $2: the summary warns plainly"
-        ust report "$FIX/$1.igs" --out "$T/o/w_$1" --grid "$2" --size 64x64 --frames 0 --quiet
+        # (a trimmed face is assessed untrimmed only as one surface on its grid: --surface)
+        # shellcheck disable=SC2086
+        ust report "$FIX/$1.igs" --out "$T/o/w_$1" --grid "$2" ${4:-} --size 64x64 --frames 0 --quiet
         rc_is 0 || continue
         end_case
         py_case "report: $1.igs: report.json's warnings" "$T/o/w_$1/report.json" \

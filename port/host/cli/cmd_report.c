@@ -103,6 +103,8 @@ typedef struct report_opts {
     long frames;
     int vtk_ascii;  /* --vtk-ascii: the VTK files as text (default binary) */
     int full_csv;   /* --full-csv: the CSV tables at any size */
+    cli_partmesh_opts po; /* the whole part's loader options (cli_partmesh.h) */
+    int part_opt;         /* one of them was given */
 } report_opts;
 
 /* Above this many triangles the per-vertex and per-triangle CSV tables (hundreds of MB at
@@ -129,12 +131,21 @@ typedef struct report {
     char warnings[MAX_WARNINGS][240];
     int warning_count;
     cli_outset set;
+    /* The whole part (whole != 0): its mesh, blank and the pictures not drawn. */
+    int whole;
+    cli_partmesh pm;
+    cli_develop_mesh dm;
+    const char *undrawn[MAX_PICTURES];
+    int undrawn_count;
+    const char *undrawn_why;
+    int t0_from_part;         /* the material's t0 is the sheet solid's thickness */
 } report;
 
 /* Whether this run writes the CSV tables (see REPORT_CSV_TRIANGLES_MAX). */
 static int report_has_csv(const report *r)
 {
-    return r->o.full_csv || ust_grid_triangle_count(&r->grid) <= REPORT_CSV_TRIANGLES_MAX;
+    size_t t = r->whole ? (size_t)r->pm.mesh.triangle_count : ust_grid_triangle_count(&r->grid);
+    return r->o.full_csv || t <= REPORT_CSV_TRIANGLES_MAX;
 }
 
 
@@ -169,6 +180,8 @@ static int parse(int argc, char **argv, report_opts *o)
     o->draft_tol = (double)UST_VIS_DRAFT_TOL_DEG;
     cli_develop_args_init(&o->da);
     cli_strain_opts_default(&o->strain);
+    cli_partmesh_opts_init(&o->po);
+    o->po.auto_side = 1; /* a sheet solid passes on its mid skin, as in develop */
     for (i = 1; i < argc; i++) {
         int r;
         if (files_only || argv[i][0] != '-' || argv[i][1] == '\0') {
@@ -225,6 +238,13 @@ static int parse(int argc, char **argv, report_opts *o)
             }
             continue;
         }
+        if ((r = cli_partmesh_parse_opt("report", argc, argv, &i, &o->po)) != 0) {
+            if (r != 1) {
+                return CLI_USAGE;
+            }
+            o->part_opt = 1;
+            continue;
+        }
         return cli_usage_error("report", "unknown option '%s'", argv[i]);
     }
     if (o->da.grid_file != NULL || o->da.json || o->da.svg != NULL || o->da.dxf != NULL ||
@@ -233,7 +253,14 @@ static int parse(int argc, char **argv, report_opts *o)
                                          "belong to 'unstamp develop'; report writes them all");
     }
     if (o->path == NULL) {
-        return cli_usage_error("report", "no IGES file given");
+        return cli_usage_error("report", "no input file given");
+    }
+    if (o->part_opt && o->da.surface_de > 0) {
+        return cli_usage_error("report", "%s assesses the whole part; --surface picks one "
+                               "surface on a grid",
+                               o->po.faces != NULL  ? "--faces"
+                               : o->po.side != NULL ? "--side"
+                                                    : "the part-mesh options");
     }
     if (o->outdir == NULL || o->outdir[0] == '\0') {
         return cli_usage_error("report", "--out DIR is required");
@@ -260,7 +287,57 @@ static int parse(int argc, char **argv, report_opts *o)
 static double util_of(const report *r)
 {
     return r->dstats.have_nest ? (double)r->dstats.nest.min_rect.utilisation
+           : r->whole          ? r->dm.utilisation
                                : (double)r->blank.utilisation;
+}
+
+/* The blank's size as the verdict gives it (the smallest rectangle when the layout ran,
+ * else the bounding rectangle) and its area. */
+static void blank_box(const report *r, double *w, double *h, double *area_2d)
+{
+    if (r->dstats.have_nest) {
+        *w = (double)r->dstats.nest.min_rect.width;
+        *h = (double)r->dstats.nest.min_rect.height;
+    } else if (r->whole) {
+        *w = (double)(r->dm.b.bbox_max.x - r->dm.b.bbox_min.x);
+        *h = (double)(r->dm.b.bbox_max.y - r->dm.b.bbox_min.y);
+    } else {
+        *w = (double)(r->blank.bbox_max.x - r->blank.bbox_min.x);
+        *h = (double)(r->blank.bbox_max.y - r->blank.bbox_min.y);
+    }
+    *area_2d = r->whole ? (double)r->dm.b.area_2d : (double)r->blank.area_2d;
+}
+
+/* The face id (mesh.tface) of triangle t of the whole part, UST_MESH_NO_FACE without. */
+static uint32_t tri_face(const report *r, size_t t)
+{
+    return r->pm.mesh.tface != NULL && t < r->pm.mesh.triangle_count ? r->pm.mesh.tface[t]
+                                                                      : UST_MESH_NO_FACE;
+}
+
+/* The name of face id `face` of the whole part: "DE 27" (IGES), "#27" (STEP), or "-"
+ * (a mesh file, a triangle of no face). */
+static const char *face_name(const report *r, uint32_t face, char *buf, size_t cap)
+{
+    long label = cli_strain_face_label(&r->strain, face);
+    if (label < 0) {
+        snprintf(buf, cap, "-");
+    } else if (strncmp(r->pm.source, "step", 4) == 0) {
+        snprintf(buf, cap, "#%ld", label);
+    } else {
+        snprintf(buf, cap, "DE %ld", label);
+    }
+    return buf;
+}
+
+/* Where extreme e lies on the whole part: its face, or its triangle without one. */
+static const char *extreme_where(const report *r, const ust_strain_extreme *e, char *buf,
+                                 size_t cap)
+{
+    if (face_name(r, e->face, buf, cap)[0] == '-') {
+        snprintf(buf, cap, "triangle %zu", e->tri);
+    }
+    return buf;
 }
 
 /* ---- Pictures --------------------------------------------------------------------- */
@@ -345,6 +422,48 @@ static int strain_picture(cli_env *env, report *r, cli_field which, const char *
     return picture_done(env, r, mo, st, &img, &d, "strain", name, caption);
 }
 
+/* The forming-limit diagram and the Gaussian map: pictures of the strain field and the
+ * normals alone, the same on a grid and on a whole part's mesh. */
+static int pictures_fld_gauss(cli_env *env, report *r, const ust_scene_opts *sop)
+{
+    ust_scene_opts so = *sop;
+    ust_image img;
+    ust_diag d;
+    ust_status st;
+    ust_arena_mark mo = ust_arena_save(&env->out);
+    int rc;
+    {
+        ust_fld_data fd;
+        cli_zone_map zm;
+        ust_diag_clear(&d);
+        st = cli_scene_fld(&r->strain.field, &r->strain.verdict, &fd, &zm, &env->out);
+        if (st == UST_OK) {
+            st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
+        }
+        rc = picture_done(env, r, mo, st, &img, &d, "fld", "fld.png",
+                          "Forming-limit diagram: every triangle's (minor, major) strain, "
+                          "the limit curve and the safety margin");
+        if (rc != 0) {
+            return rc;
+        }
+    }
+    {
+        ust_vec3 circle, best;
+        cli_scene_gauss_dirs(&r->vis, &circle, &best);
+        ust_diag_clear(&d);
+        st = ust_scene_gauss(r->gmap.n, r->gmap.count, circle, r->o.da.opts.direction, best,
+                             &so, &img, &env->out, &env->scratch, &d);
+        rc = picture_done(env, r, mo, st, &img, &d, "gauss", "gauss.png",
+                          "Gaussian map of the triangle normals, the punch direction and "
+                          "the best direction");
+        if (rc != 0) {
+            return rc;
+        }
+    }
+
+    return 0;
+}
+
 static int pictures(cli_env *env, report *r)
 {
     cli_view_opts vo;
@@ -401,34 +520,8 @@ static int pictures(cli_env *env, report *r)
         return CLI_FAIL;
     }
 
-    {
-        ust_fld_data fd;
-        cli_zone_map zm;
-        ust_diag_clear(&d);
-        st = cli_scene_fld(&r->strain.field, &r->strain.verdict, &fd, &zm, &env->out);
-        if (st == UST_OK) {
-            st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
-        }
-        rc = picture_done(env, r, mo, st, &img, &d, "fld", "fld.png",
-                          "Forming-limit diagram: every triangle's (minor, major) strain, "
-                          "the limit curve and the safety margin");
-        if (rc != 0) {
-            return rc;
-        }
-    }
-
-    {
-        ust_vec3 circle, best;
-        cli_scene_gauss_dirs(&r->vis, &circle, &best);
-        ust_diag_clear(&d);
-        st = ust_scene_gauss(r->gmap.n, r->gmap.count, circle, r->o.da.opts.direction, best,
-                             &so, &img, &env->out, &env->scratch, &d);
-        rc = picture_done(env, r, mo, st, &img, &d, "gauss", "gauss.png",
-                          "Gaussian map of the triangle normals, the punch direction and "
-                          "the best direction");
-        if (rc != 0) {
-            return rc;
-        }
+    if ((rc = pictures_fld_gauss(env, r, &so)) != 0) {
+        return rc;
     }
 
     vo.transparent = 1;
@@ -505,7 +598,8 @@ static int find_warnings(report *r)
     in.vis = &r->vis;
     in.gmap = &r->gmap;
     in.direction_given = r->o.dir_given != 0;
-    in.blank = &r->blank;
+    in.blank = r->whole ? NULL : &r->blank;
+    in.mesh_blank = r->whole ? &r->dm.b : NULL;
     in.true_area = r->true_area;
     in.trimmed = si != NULL && si->trimmed;
     in.trimmed_de = si != NULL ? si->de : 0;
@@ -685,16 +779,13 @@ static void zones_list(cli_file *f, const ust_strain_verdict *v, size_t col, con
     }
 }
 
-static void text_report(const report *r, cli_file *f)
+/* The title and the Verdict section. */
+static void text_verdict(const report *r, cli_file *f)
 {
-    const ust_blank *b = &r->blank;
-    const ust_strain_stats *s = &r->strain.field.stats;
     const ust_strain_verdict *v = &r->strain.verdict;
-    const ust_vis_result *vr = &r->vis;
-    double bw = (double)(b->bbox_max.x - b->bbox_min.x);
-    double bh = (double)(b->bbox_max.y - b->bbox_min.y);
+    double bw, bh, area_2d;
     const char *name = strrchr(r->o.path, '/');
-    int k;
+    blank_box(r, &bw, &bh, &area_2d);
     name = name != NULL ? name + 1 : r->o.path;
     cli_file_printf(f, "unstamp %s press-forming report: %s\n", UST_VERSION_STRING, name);
     cli_file_printf(f, "=========================================================="
@@ -712,14 +803,9 @@ static void text_report(const report *r, cli_file *f)
                     100.0 * (double)v->worst_ratio, r->material.name);
     cli_file_printf(f, "  zones         ");
     zones_list(f, v, 16, "of the area");
-    if (r->dstats.have_nest) {
-        /* The smallest rectangle's size goes with its utilisation. */
-        bw = (double)r->dstats.nest.min_rect.width;
-        bh = (double)r->dstats.nest.min_rect.height;
-    }
     cli_file_printf(f, "  blank         %.1f x %.1f mm, %.0f mm^2, material utilisation "
                        "%.1f%%\n",
-                    bw, bh, (double)b->area_2d, 100.0 * util_of(r));
+                    bw, bh, area_2d, 100.0 * util_of(r));
     if (r->dstats.have_nest) {
         const ust_strip *sl = &r->dstats.nest.best;
         cli_file_printf(f, "  strip         %d row%s, pitch %.1f mm, width %.1f mm: utilisation "
@@ -738,7 +824,41 @@ static void text_report(const report *r, cli_file *f)
         cli_file_printf(f, "  warnings      %d (below): the figures need care\n\n",
                         r->warning_count);
     }
+}
 
+/* The smallest rectangle and the strip layout lines of the Blank section. */
+static void text_nest(const report *r, cli_file *f)
+{
+    if (!r->dstats.have_nest) {
+        return;
+    }
+    {
+        const ust_min_rect *mr = &r->dstats.nest.min_rect;
+        const ust_strip *sl = &r->dstats.nest.best;
+        cli_file_printf(f, "  smallest    %.1f x %.1f mm rectangle at %.1f deg (smallest sheet)\n",
+                        (double)mr->width, (double)mr->height, (double)mr->angle_deg);
+        cli_file_printf(f, "  strip       %d row%s at %.1f deg, pitch %.1f mm, width %.1f mm\n",
+                        sl->rows, sl->rows == 1 ? "" : "s", (double)sl->angle_deg,
+                        (double)sl->pitch_mm, (double)sl->width_mm);
+        cli_file_printf(f, "              bridge %.2f mm, utilisation %.1f%% of strip%s\n",
+                        (double)sl->bridge, 100.0 * (double)sl->utilisation,
+                        sl->rows == 1 ? "" : "; row 2 turned 180 deg");
+    }
+}
+
+/* Part, Blank and Strains of one surface on its grid. */
+static void text_grid(const report *r, cli_file *f)
+{
+    const ust_blank *b = &r->blank;
+    const ust_strain_stats *s = &r->strain.field.stats;
+    const ust_strain_verdict *v = &r->strain.verdict;
+    double bw = (double)(b->bbox_max.x - b->bbox_min.x);
+    double bh = (double)(b->bbox_max.y - b->bbox_min.y);
+    if (r->dstats.have_nest) {
+        /* As in the Verdict (the smallest rectangle's size). */
+        bw = (double)r->dstats.nest.min_rect.width;
+        bh = (double)r->dstats.nest.min_rect.height;
+    }
     cli_file_printf(f, "Part\n  file        %s\n  system      %s\n  units       %s (converted "
                        "to mm)\n",
                     r->o.path, r->part.system[0] != '\0' ? r->part.system : "(unspecified)",
@@ -769,18 +889,7 @@ static void text_report(const report *r, cli_file *f)
                     b->fallback ? ", after the thesis method failed" : "");
     cli_file_printf(f, "  outline     %.1f x %.1f mm bounding rectangle (axis-aligned)\n",
                     bw, bh);
-    if (r->dstats.have_nest) {
-        const ust_min_rect *mr = &r->dstats.nest.min_rect;
-        const ust_strip *sl = &r->dstats.nest.best;
-        cli_file_printf(f, "  smallest    %.1f x %.1f mm rectangle at %.1f deg (smallest sheet)\n",
-                        (double)mr->width, (double)mr->height, (double)mr->angle_deg);
-        cli_file_printf(f, "  strip       %d row%s at %.1f deg, pitch %.1f mm, width %.1f mm\n",
-                        sl->rows, sl->rows == 1 ? "" : "s", (double)sl->angle_deg,
-                        (double)sl->pitch_mm, (double)sl->width_mm);
-        cli_file_printf(f, "              bridge %.2f mm, utilisation %.1f%% of strip%s\n",
-                        (double)sl->bridge, 100.0 * (double)sl->utilisation,
-                        sl->rows == 1 ? "" : "; row 2 turned 180 deg");
-    }
+    text_nest(r, f);
     cli_file_printf(f, "  perimeter   %.1f mm (the trim line; %zu points)\n",
                     (double)b->perimeter, b->outline_count);
     cli_file_printf(f, "  area        %.2f mm^2; utilisation %.1f%% of the %s rectangle\n",
@@ -830,6 +939,13 @@ static void text_report(const report *r, cli_file *f)
                     v->worst_tri, (double)v->worst_u, (double)v->worst_v,
                     nz((double)v->worst_major, 4), nz((double)v->worst_minor, 4));
 
+}
+
+/* Visibility, Warnings and the closing note. */
+static void text_visibility(const report *r, cli_file *f)
+{
+    const ust_vis_result *vr = &r->vis;
+    int k;
     cli_file_printf(f, "Visibility (%zu triangle normals; zero draft within +-%.3g deg)\n",
                     r->gmap.count, (double)vr->draft_tol_deg);
     cli_file_printf(f, "  one punch direction stamps it: %s\n",
@@ -860,7 +976,7 @@ static void text_report(const report *r, cli_file *f)
     }
     cli_file_printf(f, "  given direction (%.4f, %.4f, %.4f)%s:\n    the punch meets %s; "
                        "minimum draft %.2f deg;\n    undercut (< -%.3g deg): %zu triangles, "
-                       "%.1f mm^2;\n    zero draft: %zu triangles, %.1f%% of the area\n\n",
+                       "%.1f mm^2;\n    zero draft: %zu triangles, %.1f%% of the area\n",
                     nz((double)vr->along.direction.x, 4), nz((double)vr->along.direction.y, 4),
                     nz((double)vr->along.direction.z, 4),
                     r->o.dir_given ? " (--direction)" : " (default)",
@@ -869,7 +985,40 @@ static void text_report(const report *r, cli_file *f)
                     nz((double)vr->along.min_draft_deg, 2), (double)vr->draft_tol_deg,
                     vr->along.undercut_count, (double)vr->along.undercut_area,
                     vr->along.zero_count, 100.0 * (double)vr->along.zero_fraction);
+    if (r->whole) {
+        char fn[48];
+        uint32_t t = r->gmap.src[vr->along.worst];
+        if (face_name(r, tri_face(r, t), fn, sizeof fn)[0] != '-') {
+            cli_file_printf(f, "    the smallest draft is on face %s (triangle %lu)\n", fn,
+                            (unsigned long)t);
+        } else {
+            cli_file_printf(f, "    the smallest draft is on triangle %lu\n", (unsigned long)t);
+        }
+    }
+    cli_file_printf(f, "\n");
 
+    if (r->undrawn_count > 0) {
+        /* No picture is left out silently. */
+        char line[600];
+        size_t n = 0;
+        cli_file_printf(f, "Pictures\n");
+        line[0] = '\0';
+        for (k = 0; k < r->picture_count && n + 40 < sizeof line; k++) {
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", k > 0 ? " " : "",
+                                  r->pictures[k]);
+        }
+        wrapped(f, "  drawn       ", 14, r->picture_count > 0 ? line : "none");
+        n = 0;
+        line[0] = '\0';
+        for (k = 0; k < r->undrawn_count && n + 40 < sizeof line; k++) {
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", k > 0 ? " " : "",
+                                  r->undrawn[k]);
+        }
+        wrapped(f, "  not drawn   ", 14, line);
+        snprintf(line, sizeof line, "(%s)", r->undrawn_why != NULL ? r->undrawn_why : "");
+        wrapped(f, "              ", 14, line);
+        cli_file_printf(f, "\n");
+    }
     cli_file_printf(f, "Warnings\n");
     if (r->warning_count == 0) {
         cli_file_printf(f, "  - none\n");
@@ -882,6 +1031,277 @@ static void text_report(const report *r, cli_file *f)
     }
     cli_file_printf(f, "\nThe strain verdict is a geometric estimate from an area-conserving "
                        "blank, not a\nfinite-element simulation (thesis 6.4).\n");
+}
+
+/* ---- The whole part: text --------------------------------------------------------- */
+
+/* The total length of the hole loops of the blank (mm). */
+static double holes_length(const ust_mesh_blank *b)
+{
+    double len = 0;
+    uint32_t k, i;
+    for (k = 0; k < b->loop_count; k++) {
+        uint32_t a = b->loop_start[k], e = b->loop_start[k + 1];
+        if (!b->loop_hole[k] || e - a < 2) {
+            continue;
+        }
+        for (i = a; i < e; i++) {
+            const ust_vec2 *p = &b->pos[b->loop_vertex[i]];
+            const ust_vec2 *q = &b->pos[b->loop_vertex[i + 1 < e ? i + 1 : a]];
+            len += hypot((double)(q->x - p->x), (double)(q->y - p->y));
+        }
+    }
+    return len;
+}
+
+/* What the input was, in words. */
+static const char *source_words(const cli_partmesh *p)
+{
+    if (strcmp(p->source, "iges-faces") == 0) {
+        return "IGES faces";
+    }
+    if (strcmp(p->source, "step-faces") == 0) {
+        return "STEP faces";
+    }
+    if (strcmp(p->source, "iges-surface") == 0) {
+        return "one IGES surface on its grid";
+    }
+    return "a mesh file";
+}
+
+/* The area of face k in the tables: inside its trim loops where known, else (and on a
+ * sheet solid's skin, whose faces are not the skin's) of its triangles. */
+static double face_area(const report *r, unsigned k)
+{
+    const cli_partmesh *p = &r->pm;
+    if (p->side == NULL && p->face[k].trimmed_area_mm2 > 0) {
+        return p->face[k].trimmed_area_mm2;
+    }
+    return (double)r->strain.face_stat[k].area_part;
+}
+
+#define REPORT_FACE_ROWS 40 /* faces listed in report.txt (report.json lists all) */
+
+static void extreme_row_whole(const report *r, cli_file *f, const char *name,
+                              const ust_strain_extreme *mx, const ust_strain_extreme *mn,
+                              double scale, int prec)
+{
+    char a[48], b[48];
+    if (mx->tri == SIZE_MAX) {
+        cli_file_printf(f, "    %-18s %9s\n", name, "-");
+        return;
+    }
+    cli_file_printf(f, "    %-18s %9.*f  %-14s  %9.*f  %s\n", name, prec,
+                    nz(scale * (double)mx->value, prec), extreme_where(r, mx, a, sizeof a), prec,
+                    nz(scale * (double)mn->value, prec), extreme_where(r, mn, b, sizeof b));
+}
+
+/* The per-face table: DE (or #id), kind, area, triangles, the largest equivalent strain
+ * and the zone of its triangle, the face's worst share of the forming limit. */
+static void text_faces(const report *r, cli_file *f)
+{
+    const cli_partmesh *p = &r->pm;
+    const ust_strain_verdict *v = &r->strain.verdict;
+    unsigned k, shown = 0, empty = 0, more = 0;
+    if (r->strain.face_stat == NULL || p->faces == 0) {
+        cli_file_printf(f, "Faces\n  none: a mesh file is one surface of triangles (the "
+                           "extremes name triangles)\n\n");
+        return;
+    }
+    cli_file_printf(f, "Faces (%u; the largest equivalent strain of each, its zone, the "
+                       "worst FLC share)\n", p->faces);
+    cli_file_printf(f, "    %-8s %-10s %10s %7s %8s  %-20s %4s\n", "face", "kind", "area mm^2",
+                    "tri", "max eqv", "zone there", "FLC");
+    for (k = 0; k < r->strain.face_count && k < p->faces; k++) {
+        const ust_strain_face_stat *fs = &r->strain.face_stat[k];
+        double area = face_area(r, k);
+        char fn[48];
+        if (fs->triangles == 0) {
+            empty++;
+            continue;
+        }
+        if (shown >= REPORT_FACE_ROWS) {
+            more++;
+            continue;
+        }
+        shown++;
+        cli_file_printf(f, "    %-8s %-10s %10.2f %7zu", face_name(r, k, fn, sizeof fn),
+                        ust_face_kind_name(p->face[k].kind), area, fs->triangles);
+        if (fs->equivalent_max.tri != SIZE_MAX) {
+            cli_file_printf(f, " %8.4f  %-20s", nz((double)fs->equivalent_max.value, 4),
+                            ust_zone_name((ust_zone)v->zone[fs->equivalent_max.tri]));
+        } else {
+            cli_file_printf(f, " %8s  %-20s", "-", "-");
+        }
+        if (fs->worst_tri != SIZE_MAX) {
+            cli_file_printf(f, " %3.0f%%\n", 100.0 * (double)fs->worst_ratio);
+        } else {
+            cli_file_printf(f, " %4s\n", "-");
+        }
+    }
+    if (more > 0) {
+        cli_file_printf(f, "    ... and %u more (report.json part.face_table lists them all)\n",
+                        more);
+    }
+    if (empty > 0) {
+        cli_file_printf(f, "    (%u face%s of the file not in the mesh%s)\n", empty,
+                        empty == 1 ? "" : "s",
+                        p->side != NULL ? ": the other skin and the sheet's edges" : "");
+    }
+    cli_file_printf(f, "    (area: %s)\n\n",
+                    p->side != NULL ? "of the skin's triangles on the face"
+                                    : "inside the face's trim loops where known, else on "
+                                      "the mesh");
+}
+
+/* Part, Faces, Blank and Strains of the whole part. */
+static void text_whole(const report *r, cli_file *f)
+{
+    const cli_partmesh *p = &r->pm;
+    const ust_mesh_blank *b = &r->dm.b;
+    const ust_strain_stats *s = &r->strain.field.stats;
+    const ust_strain_verdict *v = &r->strain.verdict;
+    double holes = holes_length(b);
+    char fn[48];
+    cli_file_printf(f, "Part (the whole part)\n  file        %s\n", r->o.path);
+    cli_file_printf(f, "  input       %s", source_words(p));
+    if (p->faces > 0) {
+        cli_file_printf(f, ", %u face%s stitched", p->faces, p->faces == 1 ? "" : "s");
+    }
+    cli_file_printf(f, "; %lu component%s\n", (unsigned long)p->components,
+                    p->components == 1 ? "" : "s");
+    if (p->side != NULL) {
+        cli_file_printf(f, "  sheet       a sheet solid %.3f mm thick: its %s skin is assessed\n",
+                        p->thickness, p->side);
+    }
+    cli_file_printf(f, "  size        %.1f x %.1f x %.1f mm (bounding box, x y z)\n",
+                    (double)(r->hi.x - r->lo.x), (double)(r->hi.y - r->lo.y),
+                    (double)(r->hi.z - r->lo.z));
+    cli_file_printf(f, "  mesh        %lu vertices, %lu triangles", (unsigned long)p->mesh.vertex_count,
+                    (unsigned long)p->mesh.triangle_count);
+    if (p->chord == p->chord) {
+        cli_file_printf(f, "; chordal error %.3g mm", nz(p->chord, 6));
+    }
+    cli_file_printf(f, "\n");
+    if (r->true_area > 0) {
+        cli_file_printf(f, "  area        %.2f mm^2 of the faces; %.2f on the mesh (%+.4f%%)\n",
+                        (double)r->true_area, (double)b->area_3d,
+                        nz(100.0 * ((double)b->area_3d - (double)r->true_area) /
+                               (double)r->true_area, 4));
+    } else {
+        cli_file_printf(f, "  area        %.2f mm^2 on the mesh\n", (double)b->area_3d);
+    }
+    {
+        /* What the loader repaired (the welding of faces' shared edges is the stitching
+         * itself: named for a mesh file only). */
+        char line[240];
+        size_t n = 0;
+        unsigned long w = p->faces == 0 ? (unsigned long)p->welded : 0;
+        line[0] = '\0';
+        if (w > 0) {
+            n += (size_t)snprintf(line + n, sizeof line - n, "%lu vertices welded", w);
+        }
+        if (p->degenerate + p->duplicate > 0) {
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%lu degenerate and %lu duplicate "
+                                  "triangles removed", n > 0 ? ", " : "",
+                                  (unsigned long)p->degenerate, (unsigned long)p->duplicate);
+        }
+        if (p->flipped > 0) {
+            (void)snprintf(line + n, sizeof line - n, "%s%lu triangles turned to one "
+                           "orientation", n > 0 ? ", " : "", (unsigned long)p->flipped);
+        }
+        if (line[0] != '\0') {
+            wrapped(f, "  repairs     ", 14, line);
+        }
+    }
+    cli_file_printf(f, "\n");
+    text_faces(r, f);
+
+    cli_file_printf(f, "Blank (%s method: the fold-free development of the whole mesh)\n",
+                    ust_develop_method_name(r->o.da.opts.method));
+    cli_file_printf(f, "  pieces      %lu component%s, %lu hole%s%s\n",
+                    (unsigned long)b->components, b->components == 1 ? "" : "s",
+                    (unsigned long)b->holes, b->holes == 1 ? "" : "s",
+                    b->holes > 0 ? " (cut as holes: layer HOLES of blank.dxf)" : "");
+    cli_file_printf(f, "  outline     %.1f x %.1f mm bounding rectangle (axis-aligned)\n",
+                    (double)(b->bbox_max.x - b->bbox_min.x),
+                    (double)(b->bbox_max.y - b->bbox_min.y));
+    text_nest(r, f);
+    cli_file_printf(f, "  perimeter   %.1f mm (the trim line", r->dm.perimeter);
+    if (b->holes > 0) {
+        cli_file_printf(f, "; the holes %.1f mm more", holes);
+    }
+    cli_file_printf(f, ")\n");
+    cli_file_printf(f, "  area        %.2f mm^2; utilisation %.1f%% of the %s rectangle\n",
+                    (double)b->area_2d, 100.0 * util_of(r),
+                    r->dstats.have_nest ? "smallest" : "bounding");
+    cli_file_printf(f, "  folding     %zu flipped triangles (the method never folds)\n",
+                    b->flipped_triangles);
+    cli_file_printf(f, "  area conservation (thesis Table 1)\n");
+    cli_file_printf(f, "    %-11s %14s %14s %12s %9s\n", "mesh", "3D area mm^2", "2D area mm^2",
+                    "difference", "time s");
+    {
+        char g[24];
+        snprintf(g, sizeof g, "%lu tri", (unsigned long)b->triangle_count);
+        cli_file_printf(f, "    %-11s %14.2f %14.2f %11.5f%% %9.3f\n", g, (double)b->area_3d,
+                        (double)b->area_2d, nz((double)b->area_diff_pct, 5),
+                        r->dstats.time_ms / 1000.0);
+    }
+    cli_file_printf(f, "    per triangle |A2/A3 - 1|: 99th percentile %.3f%%, largest %.3f%%\n\n",
+                    100.0 * (double)b->tri_err_p99, 100.0 * (double)b->tri_err_max);
+
+    cli_file_printf(f, "Strains (true strains; %s, t0 %.2f mm, n %.3f; FLD0 %.1f%%, margin "
+                       "%.0f%%)\n",
+                    r->material.name, (double)r->material.thickness_mm, (double)r->material.n,
+                    100.0 * (double)v->flc.fld0, 100.0 * r->o.strain.margin);
+    if (r->t0_from_part) {
+        cli_file_printf(f, "  t0          the sheet solid's thickness (--thickness sets "
+                           "another)\n");
+    }
+    cli_file_printf(f, "  strain extremes (thesis Table 2)\n");
+    cli_file_printf(f, "    %-18s %9s  %-14s  %9s  %s\n", "", "maximum", "on", "minimum", "on");
+    extreme_row_whole(r, f, "major", &s->major_max, &s->major_min, 1.0, 4);
+    extreme_row_whole(r, f, "minor", &s->minor_max, &s->minor_min, 1.0, 4);
+    extreme_row_whole(r, f, "average (e1+e2)/2", &s->average_max, &s->average_min, 1.0, 4);
+    extreme_row_whole(r, f, "equivalent", &s->equivalent_max, &s->equivalent_min, 1.0, 4);
+    extreme_row_whole(r, f, "thinning %", &s->thinning_max, &s->thinning_min, 100.0, 2);
+    if (s->thinning_max.tri != SIZE_MAX) {
+        double t0 = (double)r->material.thickness_mm;
+        cli_file_printf(f, "  thickness   %.3f to %.3f mm (t0 %.2f mm); mean equivalent strain "
+                           "%.4f\n",
+                        t0 * (1.0 - (double)s->thinning_max.value),
+                        t0 * (1.0 - (double)s->thinning_min.value), t0,
+                        (double)s->equivalent_mean);
+    }
+    cli_file_printf(f, "  zones       ");
+    zones_list(f, v, 14, "of the part area");
+    cli_file_printf(f, "  verdict     %s: %s (worst triangle at %.0f%% of the limit)\n",
+                    cli_strain_verdict_word(&r->strain), verdict_words(r),
+                    100.0 * (double)v->worst_ratio);
+    if (v->worst_tri != SIZE_MAX) {
+        char at[64];
+        if (face_name(r, tri_face(r, v->worst_tri), fn, sizeof fn)[0] != '-') {
+            snprintf(at, sizeof at, " on face %s", fn);
+        } else {
+            at[0] = '\0';
+        }
+        cli_file_printf(f, "  worst       triangle %zu%s: major %.4f, minor %.4f\n\n",
+                        v->worst_tri, at, nz((double)v->worst_major, 4),
+                        nz((double)v->worst_minor, 4));
+    } else {
+        cli_file_printf(f, "\n");
+    }
+}
+
+static void text_report(const report *r, cli_file *f)
+{
+    text_verdict(r, f);
+    if (r->whole) {
+        text_whole(r, f);
+    } else {
+        text_grid(r, f);
+    }
+    text_visibility(r, f);
 }
 
 /* ---- JSON ------------------------------------------------------------------------- */
@@ -971,7 +1391,102 @@ static void json_part(cli_env *env, const report *r, cli_file *f)
     cli_json_real(f, (double)r->blank.area_3d);
     cli_file_printf(f, ",\n    \"tessellate_ms\": ");
     cli_json_real(f, r->ms_tessellate);
-    cli_file_printf(f, "\n  }");
+    /* The keys of a whole part's, for one surface. */
+    cli_file_printf(f, ",\n    \"faces\": 1,\n    \"components\": 1,\n"
+                       "    \"thickness_mm\": null,\n    \"side\": null\n  }");
+}
+
+/* The part object of a whole part: the keys of a grid's part that apply (de, type,
+ * degrees, ranges, grid_flags: null), the whole part's own (source, faces, components,
+ * thickness_mm, side, vertices, triangles, chord_mm, the face table). */
+static void json_part_whole(const report *r, cli_file *f)
+{
+    const cli_partmesh *p = &r->pm;
+    const ust_strain_verdict *v = &r->strain.verdict;
+    unsigned k;
+    cli_file_printf(f, "{\n    \"file\": ");
+    cli_json_str(f, r->o.path);
+    cli_file_printf(f, ",\n    \"source\": ");
+    cli_json_str(f, p->source);
+    cli_file_printf(f, ",\n    \"surface_count\": %u,\n    \"de\": null,\n    \"type\": null,\n"
+                       "    \"why\": \"the whole part\",\n    \"degree_u\": null,\n"
+                       "    \"degree_v\": null,\n    \"count_u\": null,\n    \"count_v\": null,\n"
+                       "    \"rational\": null,\n    \"periodic_u\": null,\n"
+                       "    \"periodic_v\": null,\n    \"u_range\": null,\n"
+                       "    \"v_range\": null,\n    \"grid\": ",
+                    p->faces);
+    if (p->gm > 0) {
+        cli_file_printf(f, "[%ld, %ld]", p->gm, p->gn);
+    } else {
+        cli_file_printf(f, "null");
+    }
+    cli_file_printf(f, ",\n    \"grid_flags\": null,\n    \"bbox\": {\"min\": ");
+    json_vec3(f, r->lo);
+    cli_file_printf(f, ", \"max\": ");
+    json_vec3(f, r->hi);
+    cli_file_printf(f, "},\n    \"size_mm\": ");
+    {
+        ust_vec3 sz;
+        sz.x = r->hi.x - r->lo.x;
+        sz.y = r->hi.y - r->lo.y;
+        sz.z = r->hi.z - r->lo.z;
+        json_vec3(f, sz);
+    }
+    cli_file_printf(f, ",\n    \"area_true\": ");
+    if (r->true_area > 0) {
+        cli_json_real(f, (double)r->true_area);
+    } else {
+        cli_file_printf(f, "null");
+    }
+    cli_file_printf(f, ",\n    \"area_polyhedral\": ");
+    cli_json_real(f, (double)r->dm.b.area_3d);
+    cli_file_printf(f, ",\n    \"tessellate_ms\": ");
+    cli_json_real(f, r->ms_tessellate);
+    cli_file_printf(f, ",\n    \"faces\": %u,\n    \"components\": %lu,\n    \"thickness_mm\": ",
+                    p->faces, (unsigned long)p->components);
+    cli_json_real(f, p->thickness);
+    cli_file_printf(f, ",\n    \"side\": ");
+    if (p->side != NULL) {
+        cli_json_str(f, p->side);
+    } else {
+        cli_file_printf(f, "null");
+    }
+    cli_file_printf(f, ",\n    \"vertices\": %lu,\n    \"triangles\": %lu,\n    \"chord_mm\": ",
+                    (unsigned long)p->mesh.vertex_count, (unsigned long)p->mesh.triangle_count);
+    cli_json_real(f, p->chord);
+    cli_file_printf(f, ",\n    \"face_table\": [");
+    for (k = 0; r->strain.face_stat != NULL && k < r->strain.face_count && k < p->faces; k++) {
+        const ust_strain_face_stat *fs = &r->strain.face_stat[k];
+        cli_file_printf(f, "%s\n      {\"face\": %lu, \"entity_type\": %u, \"kind\": \"%s\", "
+                           "\"area_mm2\": ",
+                        k > 0 ? "," : "", (unsigned long)p->face[k].id,
+                        (unsigned)p->face[k].entity_type, ust_face_kind_name(p->face[k].kind));
+        cli_json_real(f, p->face[k].trimmed_area_mm2 >= 0 ? p->face[k].trimmed_area_mm2 : (double)NAN);
+        cli_file_printf(f, ", \"area_mesh_mm2\": ");
+        cli_json_real(f, (double)fs->area_part);
+        cli_file_printf(f, ", \"triangles\": %zu, \"equivalent_max\": ", fs->triangles);
+        if (fs->equivalent_max.tri != SIZE_MAX) {
+            cli_json_real(f, (double)fs->equivalent_max.value);
+            cli_file_printf(f, ", \"equivalent_max_triangle\": %zu, \"equivalent_max_zone\": ",
+                            fs->equivalent_max.tri);
+            cli_json_str(f, ust_zone_name((ust_zone)v->zone[fs->equivalent_max.tri]));
+        } else {
+            cli_file_printf(f, "null, \"equivalent_max_triangle\": null, "
+                               "\"equivalent_max_zone\": null");
+        }
+        cli_file_printf(f, ", \"thinning_max\": ");
+        cli_json_real(f, fs->thinning_max.tri != SIZE_MAX ? (double)fs->thinning_max.value : (double)NAN);
+        cli_file_printf(f, ", \"flc_ratio_max\": ");
+        if (fs->worst_tri != SIZE_MAX) {
+            cli_json_real(f, (double)fs->worst_ratio);
+            cli_file_printf(f, ", \"worst_triangle\": %zu, \"worst_zone\": ", fs->worst_tri);
+            cli_json_str(f, ust_zone_name((ust_zone)v->zone[fs->worst_tri]));
+            cli_file_printf(f, "}");
+        } else {
+            cli_file_printf(f, "null, \"worst_triangle\": null, \"worst_zone\": null}");
+        }
+    }
+    cli_file_printf(f, "%s]\n  }", k > 0 ? "\n    " : "");
 }
 
 static void json_report(cli_env *env, const report *r, cli_file *f)
@@ -981,23 +1496,49 @@ static void json_report(cli_env *env, const report *r, cli_file *f)
     cli_file_printf(f, "{\n  \"unstamp\": ");
     cli_json_str(f, UST_VERSION_STRING);
     cli_file_printf(f, ",\n  \"part\": ");
-    json_part(env, r, f);
+    if (r->whole) {
+        json_part_whole(r, f);
+    } else {
+        json_part(env, r, f);
+    }
     cli_file_printf(f, ",\n  \"blank\": ");
-    cli_develop_json(f, &r->grid, &r->blank, &r->dstats);
+    if (r->whole) {
+        cli_develop_mesh_json(f, &r->dm, &r->dstats);
+    } else {
+        cli_develop_json(f, &r->grid, &r->blank, &r->dstats);
+    }
     cli_file_printf(f, ",\n  \"strain\": ");
     cli_strain_json(f, &r->strain, 2);
     cli_file_printf(f, ",\n  \"visibility\": ");
-    info.source = "iges";
+    info.source = !r->whole                               ? "iges"
+                  : strncmp(r->pm.source, "step", 4) == 0 ? "step"
+                  : strncmp(r->pm.source, "iges", 4) == 0 ? "iges"
+                                                          : "mesh";
     info.orient = r->o.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD;
     info.triangles = true;
     info.direction_given = r->o.dir_given != 0;
-    cli_visibility_json(f, &r->vis, &r->gmap, &info);
+    if (r->whole) {
+        cli_visibility_json_part(f, &r->vis, &r->gmap, &info, &r->pm);
+    } else {
+        cli_visibility_json(f, &r->vis, &r->gmap, &info);
+    }
     cli_file_printf(f, ",\n  \"punch_direction\": ");
     json_vec3(f, r->o.da.opts.direction);
     cli_file_printf(f, ",\n  \"pictures\": [");
     for (k = 0; k < r->picture_count; k++) {
         cli_file_printf(f, "%s", k > 0 ? ", " : "");
         cli_json_str(f, r->pictures[k]);
+    }
+    if (r->whole) {
+        /* The pictures this run could not draw, and why (none is left out silently). */
+        cli_file_printf(f, "],\n  \"pictures_not_drawn\": [");
+        for (k = 0; k < r->undrawn_count; k++) {
+            cli_file_printf(f, "%s{\"file\": ", k > 0 ? ", " : "");
+            cli_json_str(f, r->undrawn[k]);
+            cli_file_printf(f, ", \"why\": ");
+            cli_json_str(f, r->undrawn_why != NULL ? r->undrawn_why : "");
+            cli_file_printf(f, "}");
+        }
     }
     cli_file_printf(f, "],\n  \"verdict\": {\"stampable\": %s, \"weakly_stampable\": %s, "
                        "\"formability\": ",
@@ -1056,6 +1597,103 @@ static void html_row(cli_file *f, const char *head, const char *cls, const char 
     cli_file_printf(f, "</td></tr>\n");
 }
 
+/* The Part row of the key table of a whole part. */
+static void html_part_row(const report *r, cli_file *f)
+{
+    const cli_partmesh *p = &r->pm;
+    const ust_strain_face_stat *worst = NULL;
+    unsigned k, wk = 0;
+    char sheet[160], fn[48], wf[200];
+    sheet[0] = '\0';
+    wf[0] = '\0';
+    if (p->side != NULL) {
+        snprintf(sheet, sizeof sheet, "; the %s skin of a sheet solid %.3f mm thick", p->side,
+                 p->thickness);
+    }
+    for (k = 0; r->strain.face_stat != NULL && k < r->strain.face_count && k < p->faces; k++) {
+        const ust_strain_face_stat *fs = &r->strain.face_stat[k];
+        if (fs->worst_tri != SIZE_MAX && (worst == NULL || fs->worst_ratio > worst->worst_ratio)) {
+            worst = fs;
+            wk = k;
+        }
+    }
+    if (worst != NULL) {
+        snprintf(wf, sizeof wf, "; the worst face is %s at %.0f%% of the forming limit",
+                 face_name(r, wk, fn, sizeof fn), 100.0 * (double)worst->worst_ratio);
+    }
+    html_row(f, "Part", "", "the whole part: %s, %u face%s, %lu component%s, %lu triangles%s%s",
+             source_words(p), p->faces, p->faces == 1 ? "" : "s",
+             (unsigned long)p->components, p->components == 1 ? "" : "s",
+             (unsigned long)p->mesh.triangle_count, sheet, wf);
+}
+
+/* The per-face table of a whole part. */
+static void html_faces(const report *r, cli_file *f)
+{
+    const cli_partmesh *p = &r->pm;
+    const ust_strain_verdict *v = &r->strain.verdict;
+    unsigned k;
+    if (r->strain.face_stat == NULL || p->faces == 0) {
+        return;
+    }
+    cli_file_printf(f, "<h2>Faces</h2>\n<table class=\"key\">\n<tr><th>face</th><th>kind</th>"
+                       "<th>area mm^2</th><th>triangles</th><th>max equivalent strain</th>"
+                       "<th>its zone</th><th>worst share of the forming limit</th>"
+                       "<th>its zone</th></tr>\n");
+    for (k = 0; k < r->strain.face_count && k < p->faces; k++) {
+        const ust_strain_face_stat *fs = &r->strain.face_stat[k];
+        double area = face_area(r, k);
+        char fn[48];
+        if (fs->triangles == 0) {
+            continue;
+        }
+        cli_file_printf(f, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%zu</td>",
+                        face_name(r, k, fn, sizeof fn), ust_face_kind_name(p->face[k].kind),
+                        area, fs->triangles);
+        if (fs->equivalent_max.tri != SIZE_MAX) {
+            cli_file_printf(f, "<td>%.4f</td><td>%s</td>",
+                            nz((double)fs->equivalent_max.value, 4),
+                            zone_words((ust_zone)v->zone[fs->equivalent_max.tri]));
+        } else {
+            cli_file_printf(f, "<td>-</td><td>-</td>");
+        }
+        if (fs->worst_tri != SIZE_MAX) {
+            ust_zone z = (ust_zone)v->zone[fs->worst_tri];
+            cli_file_printf(f, "<td class=\"%s\">%.0f%%</td><td>%s</td></tr>\n",
+                            z == UST_ZONE_SPLIT ? "bad" : z == UST_ZONE_RISK ? "warn" : "",
+                            100.0 * (double)fs->worst_ratio, zone_words(z));
+        } else {
+            cli_file_printf(f, "<td>-</td><td>-</td></tr>\n");
+        }
+    }
+    cli_file_printf(f, "</table>\n");
+}
+
+/* The Files list and the end of the page of a whole part. */
+static void html_files_whole(const report *r, cli_file *f)
+{
+    cli_file_printf(f, "<h2>Files</h2>\n<ul>\n<li><a href=\"report.txt\">report.txt"
+                       "</a>: this summary as text</li>\n<li><a href=\"report.json\">"
+                       "report.json</a>: every figure for scripts</li>\n<li><a href=\"blank.dxf\">"
+                       "blank.dxf</a> (layers OUTLINE and HOLES), <a href=\"blank.svg\">blank.svg"
+                       "</a>, <a href=\"blank.igs\">blank.igs</a>, <a href=\"blank.csv\">"
+                       "blank.csv</a>: the blank's outline and holes for blanking and laser "
+                       "software, a browser, CAD and scripts</li>\n"
+                       "<li><a href=\"strain.vtk\">strain.vtk</a>, <a href=\"strain_blank.vtk\">"
+                       "strain_blank.vtk</a>: strain fields on the part and the blank for "
+                       "ParaView, with the face of every triangle (face_id)</li>\n%s</ul>\n"
+                       "<p><small>The strain verdict is a geometric estimate from an area-"
+                       "conserving blank, not a finite-element simulation. unstamp %s."
+                       "</small></p>\n</body></html>\n",
+                    report_has_csv(r) ? "<li><a href=\"vertices.csv\">vertices.csv</a>, <a "
+                                        "href=\"triangles.csv\">triangles.csv</a>: per mesh "
+                                        "vertex and per triangle values (with the face)</li>\n"
+                                      : "<li>vertices.csv and triangles.csv are left out at "
+                                        "this size (<code>--full-csv</code> writes them); the "
+                                        "VTK files hold the same fields</li>\n",
+                    UST_VERSION_STRING);
+}
+
 static void html_report(const report *r, const cli_file *txt, cli_file *f)
 {
     const ust_blank *b = &r->blank;
@@ -1102,9 +1740,22 @@ static void html_report(const report *r, const cli_file *txt, cli_file *f)
         }
         html_row(f, "Zones", "", "%s of the part area", n > 0 ? zones : "(none)");
     }
-    html_row(f, "Blank", "", "%.1f x %.1f mm, %.0f mm^2, material utilisation %.1f%%",
-             (double)(b->bbox_max.x - b->bbox_min.x), (double)(b->bbox_max.y - b->bbox_min.y),
-             (double)b->area_2d, 100.0 * util_of(r));
+    if (r->whole) {
+        const ust_mesh_blank *mb = &r->dm.b;
+        html_part_row(r, f);
+        html_row(f, "Blank", "", "%.1f x %.1f mm, %.0f mm^2, material utilisation %.1f%%; "
+                 "%lu piece%s, %lu hole%s",
+                 (double)(mb->bbox_max.x - mb->bbox_min.x),
+                 (double)(mb->bbox_max.y - mb->bbox_min.y), (double)mb->area_2d,
+                 100.0 * util_of(r), (unsigned long)mb->components,
+                 mb->components == 1 ? "" : "s", (unsigned long)mb->holes,
+                 mb->holes == 1 ? "" : "s");
+    } else {
+        html_row(f, "Blank", "", "%.1f x %.1f mm, %.0f mm^2, material utilisation %.1f%%",
+                 (double)(b->bbox_max.x - b->bbox_min.x),
+                 (double)(b->bbox_max.y - b->bbox_min.y), (double)b->area_2d,
+                 100.0 * util_of(r));
+    }
     if (r->dstats.have_nest) {
         const ust_strip *sl = &r->dstats.nest.best;
         html_row(f, "Strip layout", "", "%d row%s, pitch %.1f mm, width %.1f mm, bridge %.1f mm: "
@@ -1129,7 +1780,11 @@ static void html_report(const report *r, const cli_file *txt, cli_file *f)
         }
         cli_file_printf(f, "</ul></td></tr>\n");
     }
-    cli_file_printf(f, "</table>\n<h2>Pictures</h2>\n");
+    cli_file_printf(f, "</table>\n");
+    if (r->whole) {
+        html_faces(r, f);
+    }
+    cli_file_printf(f, "<h2>Pictures</h2>\n");
     for (k = 0; k < r->picture_count; k++) {
         cli_file_printf(f, "<figure><a href=\"%s\"><img src=\"%s\" alt=\"", r->pictures[k],
                         r->pictures[k]);
@@ -1138,8 +1793,23 @@ static void html_report(const report *r, const cli_file *txt, cli_file *f)
         html_str(f, r->captions[k]);
         cli_file_printf(f, "</figcaption></figure>\n");
     }
+    if (r->undrawn_count > 0) {
+        cli_file_printf(f, "<p class=\"warn\">Not drawn: ");
+        for (k = 0; k < r->undrawn_count; k++) {
+            cli_file_printf(f, "%s", k > 0 ? ", " : "");
+            html_str(f, r->undrawn[k]);
+        }
+        cli_file_printf(f, " (");
+        html_str(f, r->undrawn_why != NULL ? r->undrawn_why : "");
+        cli_file_printf(f, ")</p>\n");
+    }
     cli_file_printf(f, "<h2>Summary</h2>\n<pre>");
     html_escape(f, txt->data, txt->len);
+    if (r->whole) {
+        cli_file_printf(f, "</pre>\n");
+        html_files_whole(r, f);
+        return;
+    }
     cli_file_printf(f, "</pre>\n<h2>Files</h2>\n<ul>\n<li><a href=\"report.txt\">report.txt"
                        "</a>: this summary as text</li>\n<li><a href=\"report.json\">"
                        "report.json</a>: every figure for scripts</li>\n<li><a href=\"blank.dxf\">"
@@ -1256,10 +1926,124 @@ static int stage_vtk(report *r, const char *name, const ust_vec2 *blank)
     return stage_named(r, &f, name, path, sizeof path);
 }
 
-static int stage_files(cli_env *env, report *r)
+static int stale_tables(cli_env *env, report *r);
+
+/* One file of the whole part's blank, written by `st` (the writer's status). */
+static int stage_whole_blank(report *r, cli_file *f, const char *name, ust_status st,
+                             const ust_diag *d)
 {
     char path[4096];
-    cli_file f, txt;
+    if (st != UST_OK) {
+        cli_file_abort(f);
+        if (d != NULL && d->msg[0] != '\0') {
+            cli_error("%s/%s: cannot write the blank: %s", r->o.outdir, name, d->msg);
+        } else {
+            cli_error("%s/%s: cannot write the blank: %s", r->o.outdir, name,
+                      ust_status_str(st));
+        }
+        return CLI_FAIL;
+    }
+    return stage_named(r, f, name, path, sizeof path);
+}
+
+/* vertices.csv of the whole part: one row per mesh vertex. */
+static int stage_vertices_whole(report *r)
+{
+    char path[4096], fn[48];
+    cli_file f;
+    const ust_mesh *m = &r->pm.mesh;
+    const ust_strain_field *sf = &r->strain.field;
+    uint32_t k;
+    cli_file_open(&f, "vertices.csv");
+    cli_file_printf(&f, "vertex,face,x,y,z,nx,ny,nz,blank_x,blank_y,major,minor,equivalent\n");
+    for (k = 0; k < m->vertex_count; k++) {
+        const ust_vec3 *p = &m->pos[k];
+        ust_vec3 nn = {0, 0, 0};
+        if (m->nrm != NULL) {
+            nn = m->nrm[k];
+        }
+        if (m->vface == NULL || face_name(r, m->vface[k], fn, sizeof fn)[0] == '-') {
+            fn[0] = '\0';
+        } else {
+            /* The label alone (the column is the face's DE or #id). */
+            snprintf(fn, sizeof fn, "%ld", cli_strain_face_label(&r->strain, m->vface[k]));
+        }
+        cli_file_printf(&f, "%lu,%s,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.10g,%.10g,%.8g,%.8g,%.8g\n",
+                        (unsigned long)k, fn, (double)p->x, (double)p->y, (double)p->z,
+                        (double)nn.x, (double)nn.y, (double)nn.z, (double)r->dm.b.pos[k].x,
+                        (double)r->dm.b.pos[k].y, (double)sf->vmajor[k], (double)sf->vminor[k],
+                        (double)sf->vequivalent[k]);
+    }
+    return stage_named(r, &f, "vertices.csv", path, sizeof path);
+}
+
+/* The blank files, strain fields and tables of the whole part. */
+static int stage_data_whole(cli_env *env, report *r)
+{
+    const ust_mesh_blank *b = &r->dm.b;
+    char path[4096];
+    cli_file f;
+    ust_diag d;
+    ust_diag_clear(&d);
+    cli_file_open(&f, "blank.svg");
+    if (stage_whole_blank(r, &f, "blank.svg",
+                          ust_develop_mesh_write_svg(b, r->pm.mesh.tri, cli_file_write, &f),
+                          NULL) != 0) {
+        return CLI_FAIL;
+    }
+    cli_file_open(&f, "blank.dxf");
+    if (stage_whole_blank(r, &f, "blank.dxf", ust_develop_mesh_write_dxf(b, cli_file_write, &f),
+                          NULL) != 0) {
+        return CLI_FAIL;
+    }
+    cli_file_open(&f, "blank.igs");
+    if (stage_whole_blank(r, &f, "blank.igs",
+                          ust_develop_mesh_write_iges(b, cli_file_write, &f, &d), &d) != 0) {
+        return CLI_FAIL;
+    }
+    cli_file_open(&f, "blank.csv");
+    if (stage_whole_blank(r, &f, "blank.csv", ust_develop_mesh_write_csv(b, cli_file_write, &f),
+                          NULL) != 0) {
+        return CLI_FAIL;
+    }
+    if (join(path, sizeof path, r->o.outdir, "strain.vtk") != 0 ||
+        cli_strain_stage_vtk(&r->set, path, NULL, b->pos, &r->strain, r->o.vtk_ascii) != 0) {
+        return CLI_FAIL;
+    }
+    if (report_has_csv(r)) {
+        if (join(path, sizeof path, r->o.outdir, "triangles.csv") != 0 ||
+            cli_strain_stage_csv(&r->set, path, NULL, &r->strain) != 0 ||
+            stage_vertices_whole(r) != 0) {
+            return CLI_FAIL;
+        }
+    } else if (stale_tables(env, r) != 0) {
+        return CLI_FAIL;
+    }
+    return 0;
+}
+
+/* The tables are not written this time: those of an earlier run would describe another
+ * run, so they go when this one lands. */
+static int stale_tables(cli_env *env, report *r)
+{
+    char tri[4096], ver[4096];
+    cli_progress(env, "report: %zu triangles: vertices.csv and triangles.csv left out "
+                      "(--full-csv writes them)",
+                 r->whole ? (size_t)r->pm.mesh.triangle_count
+                          : ust_grid_triangle_count(&r->grid));
+    if (join(tri, sizeof tri, r->o.outdir, "triangles.csv") != 0 ||
+        join(ver, sizeof ver, r->o.outdir, "vertices.csv") != 0 ||
+        cli_outset_stale(&r->set, tri) != 0 || cli_outset_stale(&r->set, ver) != 0) {
+        return CLI_FAIL;
+    }
+    return 0;
+}
+
+/* The blank files, strain fields and tables of one surface on its grid. */
+static int stage_data_grid(cli_env *env, report *r)
+{
+    char path[4096];
+    cli_file f;
     ust_diag d;
     ust_status st;
     if (stage_blank_file(r, "blank.svg", ust_develop_write_svg) != 0 ||
@@ -1287,17 +2071,18 @@ static int stage_files(cli_env *env, report *r)
         if (stage_triangles(r) != 0 || stage_vertices(r) != 0) {
             return CLI_FAIL;
         }
-    } else {
-        /* Not written this time: tables of an earlier run would describe another run. */
-        char tri[4096], ver[4096];
-        cli_progress(env, "report: %zu triangles: vertices.csv and triangles.csv left out "
-                          "(--full-csv writes them)",
-                     ust_grid_triangle_count(&r->grid));
-        if (join(tri, sizeof tri, r->o.outdir, "triangles.csv") != 0 ||
-            join(ver, sizeof ver, r->o.outdir, "vertices.csv") != 0 ||
-            cli_outset_stale(&r->set, tri) != 0 || cli_outset_stale(&r->set, ver) != 0) {
-            return CLI_FAIL;
-        }
+    } else if (stale_tables(env, r) != 0) {
+        return CLI_FAIL;
+    }
+    return 0;
+}
+
+static int stage_files(cli_env *env, report *r)
+{
+    char path[4096];
+    cli_file f, txt;
+    if ((r->whole ? stage_data_whole(env, r) : stage_data_grid(env, r)) != 0) {
+        return CLI_FAIL;
     }
     cli_file_open(&txt, "report.txt");
     text_report(r, &txt);
@@ -1327,6 +2112,126 @@ static int stage_files(cli_env *env, report *r)
 }
 
 /* ---- The command ------------------------------------------------------------------ */
+
+/* The pictures of a whole part. The FLD and the Gaussian map take the strain field and
+ * the normals alone; the views of the part's surface (part, blank, strains, zones, die
+ * set, forming) are drawn on a grid by this build, so on a mesh they are listed as not
+ * drawn, with the reason, in every report file. */
+static int pictures_whole(cli_env *env, report *r)
+{
+    static const char *const views[] = {"part.png",    "blank.png",      "strain_major.png",
+                                        "strain_minor.png", "thinning.png", "zones.png",
+                                        "dieset.png",  "forming.gif"};
+    cli_view_opts vo;
+    ust_scene_opts so;
+    size_t k;
+    cli_view_opts_default(&vo);
+    vo.w = r->o.width;
+    vo.h = r->o.height;
+    cli_view_scene_opts(&vo, NULL, &so);
+    if (r->o.dir_given) {
+        so.punch = r->o.da.opts.direction;
+    }
+    if (pictures_fld_gauss(env, r, &so) != 0) {
+        return CLI_FAIL;
+    }
+    for (k = 0; k < sizeof views / sizeof views[0] && r->undrawn_count < MAX_PICTURES; k++) {
+        if (strcmp(views[k], "forming.gif") == 0 && r->o.frames == 0) {
+            continue;
+        }
+        r->undrawn[r->undrawn_count++] = views[k];
+    }
+    r->undrawn_why = "the views of a part's surface are drawn from a grid in this build; a "
+                     "whole part's mesh gets them with the mesh scenes (--surface DE draws "
+                     "one surface's)";
+    return 0;
+}
+
+/* The stages of a whole part: its mesh (cli_partmesh_load), the fold-free blank, the
+ * strains, the visibility of the mesh, the verdict, the pictures and the files. */
+static int run_whole(cli_env *env, report *r)
+{
+    cli_partmesh_opts *po = &r->o.po;
+    ust_diag d;
+    ust_status st;
+    uint64_t t0;
+    int rc;
+    po->de = 0;
+    if (r->o.da.grid_given) {
+        po->m = r->o.da.grid_m;
+        po->n = r->o.da.grid_n;
+        po->have_grid = 1;
+    }
+    cli_progress(env, "report: reading %s (the whole part)", r->o.path);
+    t0 = ust_port_ticks();
+    if ((rc = cli_partmesh_load(env, "report", r->o.path, po, &r->pm)) != CLI_OK) {
+        (void)stage_fail(r->o.path, "read");
+        return rc;
+    }
+    r->ms_tessellate = cli_ms_since(t0);
+    if (!ust_mesh_bbox(&r->pm.mesh, &r->lo, &r->hi)) {
+        cli_error("%s: the part's mesh has no finite point", r->o.path);
+        return stage_fail(r->o.path, "tessellate");
+    }
+    /* The faces' own area, except on a sheet solid's skin (the faces are the solid's). */
+    r->true_area = r->pm.faces_area > 0 && r->pm.side == NULL ? (ust_real)r->pm.faces_area
+                                                              : (ust_real)0;
+    if (r->o.strain.thickness_mm == 0 && r->pm.thickness > 0) {
+        /* A sheet solid knows its thickness: the forming limit is that sheet's. */
+        r->material.thickness_mm = (ust_real)r->pm.thickness;
+        r->o.da.t0_mm = r->pm.thickness;
+        r->t0_from_part = 1;
+    }
+    cli_progress(env, "report: developing the whole part: %u faces, %lu triangles (%s, "
+                      "fold-free mesh method)",
+                 r->pm.faces, (unsigned long)r->pm.mesh.triangle_count,
+                 ust_develop_method_name(r->o.da.opts.method));
+    if (cli_develop_mesh_run(env, &r->o.da, &r->pm, &r->dm, &r->dstats) != 0) {
+        return stage_fail(r->o.path, "develop");
+    }
+    cli_progress(env, "report: strains and formability (%s)", r->material.name);
+    if (cli_strain_run_mesh(env, r->o.path, &r->pm, &r->dm.b, &r->material, r->o.strain.margin,
+                            &r->strain) != 0) {
+        return stage_fail(r->o.path, "strain");
+    }
+    cli_progress(env, "report: visibility");
+    {
+        ust_vis_opts vo;
+        ust_vis_opts_default(&vo);
+        vo.direction = r->o.da.opts.direction;
+        vo.min_draft_deg = (ust_real)r->o.min_draft;
+        vo.draft_tol_deg = (ust_real)r->o.draft_tol;
+        ust_diag_clear(&d);
+        st = ust_vis_gmap_mesh(&r->pm.mesh, r->o.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD,
+                               &r->gmap, &env->out, &d);
+        if (st == UST_OK) {
+            ust_diag_clear(&d);
+            st = ust_vis_analyse(&r->gmap, &vo, &r->vis, &env->scratch, &d);
+        }
+        if (st != UST_OK) {
+            if (d.msg[0] != '\0') {
+                cli_error_diag(r->o.path, &d);
+            } else {
+                cli_error("%s: %s", r->o.path, ust_status_str(st));
+            }
+            return stage_fail(r->o.path, "visibility");
+        }
+    }
+    if (find_warnings(r) != 0) {
+        return stage_fail(r->o.path, "visibility");
+    }
+    cli_progress(env, "report: pictures into %s", r->o.outdir);
+    if (pictures_whole(env, r) != 0) {
+        return stage_fail(r->o.path, "pictures");
+    }
+    cli_progress(env, "report: files");
+    if (stage_files(env, r) != 0) {
+        return stage_fail(r->o.path, "files");
+    }
+    return CLI_OK;
+}
+
+
 
 static int run(cli_env *env, report *r)
 {
@@ -1395,6 +2300,39 @@ static int run(cli_env *env, report *r)
     return CLI_OK;
 }
 
+/* The path of the input, as `unstamp develop` chooses it: the whole part (an IGES file of
+ * several or trimmed faces or a solid, a STEP file, a mesh file, or a part option) or one
+ * surface on its grid (--surface DE, an IGES file of one untrimmed surface, standard
+ * input). Sets r->whole; refuses what does not apply to the path before any folder is
+ * made. Returns 0, CLI_USAGE or CLI_FAIL (printed). */
+static int choose_path(cli_env *env, report *r)
+{
+    int kind;
+    if (r->o.da.surface_de > 0) {
+        return 0;
+    }
+    kind = cli_partmesh_kind(env, r->o.path);
+    if (kind < 0) {
+        return stage_fail(r->o.path, "read");
+    }
+    r->whole = kind == CLI_PARTMESH_FACES || kind == CLI_PARTMESH_MESH ||
+               (r->o.part_opt && kind == CLI_PARTMESH_SURFACE);
+    if (!r->whole) {
+        return 0;
+    }
+    if (r->o.da.opts.method == UST_DEVELOP_THESIS) {
+        return cli_usage_error("report", "--method thesis is the thesis's grid method: %s is a "
+                               "whole part, developed as a mesh; use the default robust "
+                               "method, or --surface DE for one surface on a grid",
+                               r->o.path);
+    }
+    if (r->o.no_transform) {
+        return cli_usage_error("report", "--no-transform applies to one surface on a grid "
+                               "(--surface DE), not to a whole part");
+    }
+    return 0;
+}
+
 int cli_cmd_report(cli_env *env, int argc, char **argv)
 {
     static report r;
@@ -1417,6 +2355,9 @@ int cli_cmd_report(cli_env *env, int argc, char **argv)
             return cli_usage_error("report", "%s", d.msg);
         }
     }
+    if ((rc = choose_path(env, &r)) != 0) {
+        return rc;
+    }
     cli_outset_init(&r.set);
     if (cli_outset_dir(&r.set, r.o.outdir) != 0) {
         cli_outset_abort(&r.set);
@@ -1431,7 +2372,7 @@ int cli_cmd_report(cli_env *env, int argc, char **argv)
             return CLI_FAIL;
         }
     }
-    rc = run(env, &r);
+    rc = r.whole ? run_whole(env, &r) : run(env, &r);
     if (rc == CLI_OK) {
         rc = cli_outset_commit(&r.set);
         if (rc != CLI_OK) {
