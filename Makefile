@@ -232,7 +232,7 @@ check-freestanding: $(LIB)
 
 # ---- Main job ----------------------------------------------------------------------
 
-EXAMPLE_PART ?= fixtures/iges/hood.igs
+EXAMPLE_PART ?= fixtures/iges/dome_panel.igs
 
 ## run: the main job on the bundled example part, results under out/
 run: $(CLI)

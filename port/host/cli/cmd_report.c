@@ -26,22 +26,31 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: unstamp report FILE.igs --out DIR [options]\n"
+    fputs("usage: unstamp report FILE --out DIR [options]\n"
           "\n"
-          "The whole assessment of a part in one run: reads the IGES file (FILE '-' is\n"
-          "standard input) and lists its surfaces, tessellates the chosen one, develops the\n"
-          "blank, computes the strains and the formability verdict, tests visibility, and\n"
-          "writes into DIR (created if missing):\n"
+          "The whole assessment of a part in one run: reads the part, meshes it, develops\n"
+          "the blank, computes the strains and the formability verdict, tests visibility,\n"
+          "and writes into DIR (created if missing) the files below.\n"
+          "FILE is an IGES or STEP file or a mesh (STL, OBJ, PLY). The whole part is\n"
+          "assessed by default, as one mesh (every usable face stitched; a sheet solid's\n"
+          "--side, default mid; holes stay holes): one blank, one strain map, one verdict,\n"
+          "a table of the faces, and every extreme named by its face (IGES DE, STEP #id).\n"
+          "One surface is assessed on a uniform grid when picked by its DE (below), or for\n"
+          "an IGES file of exactly one untrimmed surface (and standard input, FILE '-').\n"
           "  report.txt     the one-page summary (also printed on standard output)\n"
           "  report.json    the same figures for scripts: part, blank, strain, visibility\n"
           "                 (what info, develop, strain and visibility --json print),\n"
           "                 verdict, warnings, pictures\n"
           "  report.html    the summary and every picture; opens in any browser, offline\n"
           "  part.png blank.png strain_major.png strain_minor.png thinning.png zones.png\n"
-          "  fld.png gauss.png dieset.png forming.gif   the pictures\n"
-          "  blank.dxf blank.svg blank.igs              the blank outline (trim line)\n"
-          "  strain.vtk strain_blank.vtk                strain fields for ParaView (binary)\n"
-          "  vertices.csv triangles.csv                 per grid vertex, per triangle (up to\n"
+          "  fld.png gauss.png dieset.png forming.gif   the pictures (of a whole part:\n"
+          "                 those drawn, the others named with the reason)\n"
+          "  blank.dxf blank.svg blank.igs              the blank outline (trim line); of a\n"
+          "                 whole part also the holes (DXF layers OUTLINE and HOLES) and\n"
+          "                 blank.csv, the loops' points\n"
+          "  strain.vtk strain_blank.vtk                strain fields for ParaView (binary;\n"
+          "                                             a whole part's with face_id)\n"
+          "  vertices.csv triangles.csv                 per vertex, per triangle (up to\n"
           "                                             250000 triangles, or --full-csv)\n"
           "All files are written together at the end (as NAME.tmp, then renamed): a run\n"
           "that fails or is interrupted leaves DIR as it was, and the error names the stage\n"
@@ -65,6 +74,10 @@ static void usage(FILE *f)
           "                     undercuts (default 0.001)\n"
           "  --inward           orient triangle normals against S_u x S_v\n"
           "\n"
+          "whole part (mesh; the grid options above apply to one surface):\n",
+          f);
+    cli_partmesh_help(f);
+    fputs("\n"
           "pictures:\n"
           "  --size WxH         picture size in pixels (default 800x600, 64..16384 a side;\n"
           "                     the forming GIF is half of it)\n"
@@ -1108,8 +1121,8 @@ static void text_faces(const report *r, cli_file *f)
                            "extremes name triangles)\n\n");
         return;
     }
-    cli_file_printf(f, "Faces (%u; the largest equivalent strain of each, its zone, the "
-                       "worst FLC share)\n", p->faces);
+    cli_file_printf(f, "Faces (%u: each one's largest equivalent strain, its zone, worst FLC "
+                       "share)\n", p->faces);
     cli_file_printf(f, "    %-8s %-10s %10s %7s %8s  %-20s %4s\n", "face", "kind", "area mm^2",
                     "tri", "max eqv", "zone there", "FLC");
     for (k = 0; k < r->strain.face_count && k < p->faces; k++) {
