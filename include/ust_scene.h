@@ -310,6 +310,101 @@ UST_API ust_status ust_forming_flat_start(const ust_grid *part, bool thesis_min_
 UST_API ust_status ust_forming_blank_start(const ust_grid *part, const ust_blank *b,
                                            bool thesis_min_z, ust_vec3 *pos, ust_grid *start);
 
+/* ---- Whole parts: the views on a mesh ----------------------------------------------
+ *
+ * The same views on a triangle mesh (ust_mesh.h: a whole part, every face stitched) and
+ * its developed blank (ust_mesh_blank, ust_develop_mesh). Each is the grid view's own code
+ * with the mesh's triangles instead of the grid's: the grid views are these views on the
+ * grid's triangles, so a grid given as a mesh draws the same surface. What differs: a
+ * mesh has no parameter lines, so its "grid lines" are the edges where the face id
+ * (tface) changes plus the boundary (outline and holes), each drawn once; a mesh blank's
+ * trim lines are its loops (outline and holes); a mesh's normals are m->nrm or, when
+ * NULL, the sum of the vector areas of the triangles around each vertex. Scalar fields
+ * on a mesh hold m->vertex_count values per vertex or m->triangle_count per triangle
+ * (ust_strain_compute_mesh's order). The mesh must pass ust_mesh_validate (UST_EINVAL or
+ * UST_ERANGE with its message otherwise); a blank must have the mesh's vertex and
+ * triangle counts. Memory: the *_scratch_size functions below; they include the mesh's
+ * adjacency (ust_mesh_topology_build, about 60 bytes per triangle) and the lines.
+ * Time: O(V + T + pixels). */
+
+/* The range of field f over its first `count` values (as ust_scalar_field_range).
+ * Time: O(count). */
+UST_API ust_status ust_scalar_field_range_count(const ust_scalar_field *f, size_t count,
+                                                ust_real *lo, ust_real *hi);
+
+/* Bytes of scratch ust_scene_part_mesh needs for mesh m (0 for an empty mesh): the depth
+ * buffer, the adjacency and lines, the normals and the rasteriser's per-vertex arrays,
+ * about 12 w h + 100 T + 60 V bytes. Time: O(1). */
+UST_API size_t ust_scene_part_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o);
+
+/* ust_scene_part of mesh m (the automatic view from the triangles' vector areas); the
+ * note gives the box and the triangle count. */
+UST_API ust_status ust_scene_part_mesh(const ust_mesh *m, const ust_scene_opts *o,
+                                       ust_image *img, ust_arena *out, ust_arena *scratch,
+                                       ust_diag *diag);
+
+/* Bytes of scratch ust_scene_strain_mesh needs for mesh m (0 for an empty mesh).
+ * Time: O(1). */
+UST_API size_t ust_scene_strain_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o);
+
+/* ust_scene_strain on mesh m: on the part when `part`, on the blank b when not NULL (its
+ * outline and holes drawn over the colours), side by side with both. UST_EINVAL if
+ * neither, or b is not of m. */
+UST_API ust_status ust_scene_strain_mesh(const ust_mesh *m, bool part, const ust_mesh_blank *b,
+                                         const ust_scalar_field *f, const ust_scene_opts *o,
+                                         ust_image *img, ust_arena *out, ust_arena *scratch,
+                                         ust_diag *diag);
+
+/* Bytes of scratch ust_scene_blank_mesh needs for mesh m (0 for an empty mesh): the
+ * lines and the footprint. Time: O(1). */
+UST_API size_t ust_scene_blank_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o);
+
+/* ust_scene_blank of mesh blank b developed from mesh m: the blank's triangles filled
+ * (flipped ones red), the face boundaries mapped, the outline and the holes thick (a hole
+ * shows the background), a scale bar and the blank's size, area, perimeter (every loop),
+ * holes and components. With footprint, m's projection along `direction` rigidly aligned
+ * to the blank is drawn under it (over) or beside it. UST_EINVAL if b is empty or not of
+ * m. */
+UST_API ust_status ust_scene_blank_mesh(const ust_mesh_blank *b, const ust_mesh *m,
+                                        bool footprint, ust_vec3 direction, bool over,
+                                        const ust_scene_opts *o, ust_image *img,
+                                        ust_arena *out, ust_arena *scratch, ust_diag *diag);
+
+/* ust_dieset_compute sized from the box of the whole mesh m. UST_EINVAL as there. */
+UST_API ust_status ust_dieset_compute_mesh(const ust_mesh *m, const ust_dieset_dims *d,
+                                           ust_dieset *ds, ust_diag *diag);
+
+/* Bytes of scratch ust_scene_dieset_mesh and ust_scene_forming_mesh need for mesh m (0 for
+ * an empty mesh). Time: O(1). */
+UST_API size_t ust_scene_dieset_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o);
+
+/* ust_scene_dieset for mesh m: the die's and the punch's working faces are the mesh (the
+ * punch's offset by the clearance), their walls run along every boundary loop (outline
+ * and holes). */
+UST_API ust_status ust_scene_dieset_mesh(const ust_mesh *m, const ust_dieset_dims *d,
+                                         const ust_scene_opts *o, ust_image *img,
+                                         ust_arena *out, ust_arena *scratch, ust_diag *diag);
+
+/* ust_scene_forming for mesh m: the sheet at w is (1 - w) start[i] + w m->pos[i] vertex
+ * by vertex (start: m->vertex_count positions, from ust_forming_flat_start_mesh or
+ * ust_forming_blank_start_mesh). */
+UST_API ust_status ust_scene_forming_mesh(const ust_mesh *m, const ust_vec3 *start, ust_real w,
+                                          const ust_dieset_dims *d, const ust_scene_opts *o,
+                                          ust_image *img, ust_arena *out, ust_arena *scratch,
+                                          ust_diag *diag);
+
+/* ust_forming_flat_start for a mesh: pos[i] (m->vertex_count entries, caller memory) is
+ * vertex i projected onto the plane z = the box's maximum (minimum with thesis_min_z).
+ * UST_EINVAL if m is empty or has no finite point. Time: O(V). */
+UST_API ust_status ust_forming_flat_start_mesh(const ust_mesh *m, bool thesis_min_z,
+                                               ust_vec3 *pos);
+
+/* ust_forming_blank_start for a mesh: the developed blank b of m in that plane, rigidly
+ * aligned to the part's footprint (x, y) by least squares over the vertices. UST_EINVAL
+ * if b is not of m. Time: O(V). */
+UST_API ust_status ust_forming_blank_start_mesh(const ust_mesh *m, const ust_mesh_blank *b,
+                                                bool thesis_min_z, ust_vec3 *pos);
+
 #ifdef __cplusplus
 }
 #endif

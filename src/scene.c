@@ -55,29 +55,52 @@ static ust_vec3 cell_area(const ust_vec3 *p, uint32_t n, uint32_t i, uint32_t j)
     return c;
 }
 
-/* The area the grid shows to a viewer along unit v: each cell's area projected on v,
- * counted when side `s` of it (+1: its normal's side, -1: the other, 0: either) faces the
- * viewer. With total: the cells' total area into *total. */
-static ust_real shown_area(const ust_vec3 *p, uint32_t m, uint32_t n, ust_vec3 v, ust_real s,
-                           ust_real *total)
+/* The elements whose vector areas the automatic view weighs: the cells of a grid (their
+ * quads), the triangles of a mesh. */
+static size_t surf_elems(const usti_surf *s)
+{
+    return s->tri != NULL ? s->nt : (size_t)(s->m - 1u) * (s->n - 1u);
+}
+
+/* The vector area of element e of s (cell_area of a grid cell; half the cross product of a
+ * mesh triangle's edges); zero if a corner is not finite. */
+static ust_vec3 elem_area(const usti_surf *s, size_t e)
+{
+    if (s->tri == NULL) {
+        return cell_area(s->pos, s->n, (uint32_t)(e / (s->n - 1u)), (uint32_t)(e % (s->n - 1u)));
+    } else {
+        const uint32_t *t = s->tri + 3u * e;
+        ust_vec3 a = s->pos[t[0]];
+        ust_vec3 c = usti_v3_scale(usti_v3_cross(usti_v3_sub(s->pos[t[1]], a),
+                                                 usti_v3_sub(s->pos[t[2]], a)),
+                                   UST_R(0.5));
+        if (!usti_isfinite(c.x) || !usti_isfinite(c.y) || !usti_isfinite(c.z)) {
+            return usti_v3(0, 0, 0);
+        }
+        return c;
+    }
+}
+
+/* The area the surface shows to a viewer along unit v: each element's area projected on
+ * v, counted when side `s` of it (+1: its normal's side, -1: the other, 0: either) faces
+ * the viewer. With total: the elements' total area into *total. */
+static ust_real shown_area(const usti_surf *sf, ust_vec3 v, ust_real s, ust_real *total)
 {
     usti_ksum k = {0, 0}, t = {0, 0};
-    uint32_t i, j;
-    for (i = 0; i + 1 < m; i++) {
-        for (j = 0; j + 1 < n; j++) {
-            ust_vec3 c = cell_area(p, n, i, j);
-            ust_real d = usti_v3_dot(c, v);
-            if (s != UST_R(0.0)) {
-                d *= s;
-            } else {
-                d = usti_fabs(d);
-            }
-            if (d > UST_R(0.0)) {
-                usti_ksum_add(&k, d);
-            }
-            if (total != NULL) {
-                usti_ksum_add(&t, usti_v3_len(c));
-            }
+    size_t e, ne = surf_elems(sf);
+    for (e = 0; e < ne; e++) {
+        ust_vec3 c = elem_area(sf, e);
+        ust_real d = usti_v3_dot(c, v);
+        if (s != UST_R(0.0)) {
+            d *= s;
+        } else {
+            d = usti_fabs(d);
+        }
+        if (d > UST_R(0.0)) {
+            usti_ksum_add(&k, d);
+        }
+        if (total != NULL) {
+            usti_ksum_add(&t, usti_v3_len(c));
         }
     }
     if (total != NULL) {
@@ -88,19 +111,23 @@ static ust_real shown_area(const ust_vec3 *p, uint32_t m, uint32_t n, ust_vec3 v
 
 void usti_part_view_dir(const ust_grid *g, ust_vec3 punch, ust_vec3 *dir, ust_vec3 *up)
 {
-    const ust_vec3 *p = g->pos;
-    uint32_t m = g->m, n = g->n, i, j;
-    size_t k, nv = (size_t)m * n, cnt = 0;
+    usti_surf s;
+    usti_surf_grid(&s, g->pos, g->nrm, g->m, g->n);
+    usti_surf_view_dir(&s, punch, dir, up);
+}
+
+void usti_surf_view_dir(const usti_surf *sf, ust_vec3 punch, ust_vec3 *dir, ust_vec3 *up)
+{
+    const ust_vec3 *p = sf->pos;
+    size_t k, e, ne = surf_elems(sf), nv = sf->nv, cnt = 0;
     ust_vec3 b, va = usti_v3(0, 0, 0), e1, e2, ax[2], best = usti_v3(0, 0, 1);
     ust_real total = UST_R(0.0), side = UST_R(0.0), sxx = 0, syy = 0, sxy = 0, mx = 0, my = 0;
     ust_real best_score = -UST_R(1.0), ct, st, ang;
     int pass, a, sg;
-    for (i = 0; i + 1 < m; i++) {
-        for (j = 0; j + 1 < n; j++) {
-            va = usti_v3_add(va, cell_area(p, n, i, j));
-        }
+    for (e = 0; e < ne; e++) {
+        va = usti_v3_add(va, elem_area(sf, e));
     }
-    (void)shown_area(p, m, n, usti_v3(0, 0, 1), 0, &total);
+    (void)shown_area(sf, usti_v3(0, 0, 1), 0, &total);
     /* The direction the punch comes from: given, else the sheet's vector area (the way
      * its normals face on the whole) turned towards +z (the press axis: a sheet can be
      * met from either side) when the sheet is dish-like (the vector area at least
@@ -162,7 +189,7 @@ void usti_part_view_dir(const ust_grid *g, ust_vec3 punch, ust_vec3 *dir, ust_ve
             for (sg = 0; sg < 2; sg++) {
                 ust_vec3 v = usti_v3_add(usti_v3_scale(b, ct),
                                          usti_v3_scale(side_dir, sg == 0 ? st : -st));
-                ust_real sc = shown_area(p, m, n, v, side, NULL);
+                ust_real sc = shown_area(sf, v, side, NULL);
                 if (sc > best_score * UST_R(1.02)) {
                     best_score = sc;
                     best = v;
@@ -230,17 +257,25 @@ ust_status usti_frame_points(const usti_canvas *c, const ust_vec3 *p, size_t n, 
 ust_status usti_part_view(const usti_canvas *c, const ust_grid *g, ust_real vx, ust_real vy,
                           ust_real vw, ust_real vh, ust_view *v)
 {
+    usti_surf s;
+    usti_surf_grid(&s, g->pos, g->nrm, g->m, g->n);
+    return usti_surf_view(c, &s, vx, vy, vw, vh, v);
+}
+
+ust_status usti_surf_view(const usti_canvas *c, const usti_surf *s, ust_real vx, ust_real vy,
+                          ust_real vw, ust_real vh, ust_view *v)
+{
     ust_vec3 dir = c->o.view_dir, up = c->o.up;
     if (usti_v3_dot(dir, dir) == UST_R(0.0)) {
         ust_vec3 aup;
-        usti_part_view_dir(g, c->o.punch, &dir, &aup);
+        usti_surf_view_dir(s, c->o.punch, &dir, &aup);
         if (usti_v3_dot(up, up) == UST_R(0.0)) {
             up = aup;
         }
     } else if (usti_v3_dot(up, up) == UST_R(0.0)) {
         up = usti_v3(0, 0, 1);
     }
-    return usti_frame_points(c, g->pos, (size_t)g->m * g->n, dir, up, vx, vy, vw, vh, v);
+    return usti_frame_points(c, s->pos, s->nv, dir, up, vx, vy, vw, vh, v);
 }
 
 void usti_grid_normals(const ust_vec3 *pos, uint32_t m, uint32_t n, ust_vec3 *nrm)
@@ -293,19 +328,152 @@ void usti_draw_triad(usti_canvas *c, const ust_view *v, int32_t x, int32_t y, in
 
 /* ---- Surfaces ---------------------------------------------------------------------------- */
 
-size_t usti_surface_scratch_size(uint32_t m, uint32_t n, bool sort)
+void usti_surf_grid(usti_surf *s, const ust_vec3 *pos, const ust_vec3 *nrm, uint32_t m,
+                    uint32_t n)
+{
+    memset(s, 0, sizeof *s);
+    s->pos = pos;
+    s->nrm = nrm;
+    s->m = m;
+    s->n = n;
+    s->nv = (size_t)m * n;
+    s->nt = (m < 2 || n < 2) ? 0 : 2u * (size_t)(m - 1u) * (n - 1u);
+}
+
+ust_status usti_mesh_check(const ust_mesh *msh, const char *view, ust_diag *diag)
+{
+    ust_status st;
+    if (msh == NULL || msh->pos == NULL || msh->tri == NULL || msh->vertex_count < 3 ||
+        msh->triangle_count < 1 || msh->vertex_count > UST_MESH_MAX ||
+        msh->triangle_count > UST_MESH_MAX) {
+        return ust_diag_set(diag, UST_EINVAL, "%s: the mesh needs positions and at least one "
+                                              "triangle", view);
+    }
+    st = ust_mesh_validate(msh, diag); /* its message names the triangle or vertex */
+    return st;
+}
+
+size_t usti_surf_mesh_size(const ust_mesh *msh)
+{
+    size_t t = msh->triangle_count;
+    return ust_arena_cost(ust_mesh_topology_out_size(msh)) + ust_mesh_topology_scratch_size(msh) +
+           ust_arena_cost(6u * t * sizeof(uint32_t));
+}
+
+ust_status usti_surf_mesh(usti_surf *s, const ust_mesh *msh, ust_arena *scratch)
+{
+    ust_arena topo_out;
+    ust_mesh_topology topo;
+    ust_status st;
+    uint32_t *line;
+    size_t t, nt = msh->triangle_count, nl = 0;
+    st = ust_arena_split(scratch, ust_mesh_topology_out_size(msh), &topo_out);
+    if (st != UST_OK) {
+        return st;
+    }
+    st = ust_mesh_topology_build(msh, &topo, &topo_out, scratch, NULL);
+    if (st != UST_OK) {
+        return st;
+    }
+    line = UST_NEW(scratch, uint32_t, 6u * nt);
+    if (line == NULL) {
+        return UST_ENOMEM;
+    }
+    for (t = 0; t < nt; t++) {
+        int k;
+        for (k = 0; k < 3; k++) {
+            uint32_t o = topo.opposite[3u * t + (size_t)k];
+            bool draw;
+            if (o == UST_MESH_BOUNDARY || o == UST_MESH_NONMANIFOLD) {
+                draw = true;
+            } else {
+                size_t ot = o / 3u;
+                draw = ot > t && msh->tface != NULL && msh->tface[ot] != msh->tface[t];
+            }
+            if (draw) {
+                line[2u * nl] = msh->tri[3u * t + (size_t)k];
+                line[2u * nl + 1u] = msh->tri[3u * t + (size_t)((k + 1) % 3)];
+                nl++;
+            }
+        }
+    }
+    memset(s, 0, sizeof *s);
+    s->pos = msh->pos;
+    s->nrm = msh->nrm;
+    s->nv = msh->vertex_count;
+    s->tri = msh->tri;
+    s->nt = nt;
+    s->line = line;
+    s->line_count = nl;
+    s->loop_count = topo.boundary_loops;
+    s->loop_start = topo.loop_start;
+    s->loop_vertex = topo.loop_vertex;
+    return UST_OK;
+}
+
+void usti_surf_tri(const usti_surf *s, size_t t, size_t v[3])
+{
+    if (s->tri != NULL) {
+        v[0] = s->tri[3u * t];
+        v[1] = s->tri[3u * t + 1u];
+        v[2] = s->tri[3u * t + 2u];
+    } else {
+        ust_grid g;
+        memset(&g, 0, sizeof g);
+        g.m = s->m;
+        g.n = s->n;
+        ust_grid_triangle(&g, t, v);
+    }
+}
+
+void usti_surf_normals(const usti_surf *s, ust_vec3 *nrm)
+{
+    size_t i, t;
+    if (s->tri == NULL) {
+        usti_grid_normals(s->pos, s->m, s->n, nrm);
+        return;
+    }
+    for (i = 0; i < s->nv; i++) {
+        nrm[i] = usti_v3(0, 0, 0);
+    }
+    for (t = 0; t < s->nt; t++) {
+        const uint32_t *q = s->tri + 3u * t;
+        ust_vec3 a = s->pos[q[0]];
+        ust_vec3 c = usti_v3_cross(usti_v3_sub(s->pos[q[1]], a), usti_v3_sub(s->pos[q[2]], a));
+        int k;
+        if (!usti_isfinite(c.x) || !usti_isfinite(c.y) || !usti_isfinite(c.z)) {
+            continue;
+        }
+        for (k = 0; k < 3; k++) {
+            nrm[q[k]] = usti_v3_add(nrm[q[k]], c);
+        }
+    }
+}
+
+size_t usti_surf_draw_scratch_size(const usti_surf *sf, bool sort)
 {
     ust_draw_mesh mesh;
     ust_mesh_style s;
-    size_t nv = (size_t)m * n, nt = 2u * (size_t)(m - 1u) * (n - 1u);
     memset(&mesh, 0, sizeof mesh);
-    mesh.vertex_count = nv;
-    mesh.grid_m = m;
-    mesh.grid_n = n;
+    mesh.vertex_count = sf->nv;
+    if (sf->tri != NULL) {
+        mesh.tri = sf->tri;
+        mesh.tri_count = sf->nt;
+    } else {
+        mesh.grid_m = sf->m;
+        mesh.grid_n = sf->n;
+    }
     ust_mesh_style_default(&s, NULL);
     s.sort = sort;
-    return ust_arena_cost(nv * sizeof(ust_vec3)) + ust_arena_cost(nt * sizeof(ust_rgb)) +
+    return ust_arena_cost(sf->nv * sizeof(ust_vec3)) + ust_arena_cost(sf->nt * sizeof(ust_rgb)) +
            ust_raster_mesh_scratch_size(&mesh, &s);
+}
+
+size_t usti_surface_scratch_size(uint32_t m, uint32_t n, bool sort)
+{
+    usti_surf s;
+    usti_surf_grid(&s, NULL, NULL, m, n);
+    return usti_surf_draw_scratch_size(&s, sort);
 }
 
 ust_status usti_draw_surface(usti_canvas *c, const ust_view *v, const ust_vec3 *pos,
@@ -313,26 +481,41 @@ ust_status usti_draw_surface(usti_canvas *c, const ust_view *v, const ust_vec3 *
                              const ust_scalar_field *f, ust_real lo, ust_real hi,
                              uint8_t alpha, ust_arena *scratch)
 {
+    usti_surf s;
+    usti_surf_grid(&s, pos, nrm, m, n);
+    return usti_draw_surf(c, v, &s, colour, f, lo, hi, alpha, scratch);
+}
+
+ust_status usti_draw_surf(usti_canvas *c, const ust_view *v, const usti_surf *sf, ust_rgb colour,
+                          const ust_scalar_field *f, ust_real lo, ust_real hi, uint8_t alpha,
+                          ust_arena *scratch)
+{
     ust_arena_mark mk = ust_arena_save(scratch);
     ust_draw_mesh mesh;
     ust_mesh_style s;
     ust_rgb lut[256];
     ust_status st;
-    size_t nv = (size_t)m * n, nt = 2u * (size_t)(m - 1u) * (n - 1u);
+    const ust_vec3 *nrm = sf->nrm;
+    size_t nv = sf->nv, nt = sf->nt;
     if (nrm == NULL) {
         ust_vec3 *est = UST_NEW(scratch, ust_vec3, nv);
         if (est == NULL) {
             return UST_ENOMEM;
         }
-        usti_grid_normals(pos, m, n, est);
+        usti_surf_normals(sf, est);
         nrm = est;
     }
     memset(&mesh, 0, sizeof mesh);
-    mesh.pos = pos;
+    mesh.pos = sf->pos;
     mesh.nrm = nrm;
     mesh.vertex_count = nv;
-    mesh.grid_m = m;
-    mesh.grid_n = n;
+    if (sf->tri != NULL) {
+        mesh.tri = sf->tri;
+        mesh.tri_count = nt;
+    } else {
+        mesh.grid_m = sf->m;
+        mesh.grid_n = sf->n;
+    }
     mesh.colour = colour;
     ust_mesh_style_default(&s, &c->o.light);
     s.raster.alpha = alpha;
@@ -380,13 +563,22 @@ ust_status usti_draw_surface(usti_canvas *c, const ust_view *v, const ust_vec3 *
     st = ust_raster_mesh(&c->r, v, &mesh, &s, scratch);
     if (st == UST_OK && c->o.grid_lines) {
         ust_raster_style ls;
-        uint32_t step = usti_grid_step(&c->o, m, n);
         ust_rgb lc = {45, 45, 60};
         ust_raster_style_default(&ls);
         ls.depth_bias = -256;
         ls.alpha = alpha < 255 ? alpha : 200;
         ls.flags = UST_RS_DEPTH_TEST;
-        st = ust_raster_grid_lines(&c->r, v, pos, m, n, step, step, lc, &ls);
+        if (sf->tri == NULL) {
+            uint32_t step = usti_grid_step(&c->o, sf->m, sf->n);
+            st = ust_raster_grid_lines(&c->r, v, sf->pos, sf->m, sf->n, step, step, lc, &ls);
+        } else {
+            /* The mesh's lines: face boundaries and the outline and holes. */
+            size_t e;
+            for (e = 0; e < sf->line_count; e++) {
+                ust_raster_line3(&c->r, v, sf->pos[sf->line[2u * e]], sf->pos[sf->line[2u * e + 1u]],
+                                 lc, &ls);
+            }
+        }
     }
     ust_arena_restore(scratch, mk);
     return st;
@@ -445,38 +637,59 @@ ust_status ust_scene_part(const ust_grid *g, const ust_scene_opts *o, ust_image 
     return usti_scene_part_dbg(g, o, NULL, img, out, scratch, diag);
 }
 
-ust_status usti_scene_part_dbg(const ust_grid *g, const ust_scene_opts *o, usti_scene_debug *dbg,
-                               ust_image *img, ust_arena *out, ust_arena *scratch,
-                               ust_diag *diag)
+/* "box A x B x C mm, T triangles" of a mesh. */
+static void mesh_box_text(char *buf, size_t cap, ust_vec3 lo, ust_vec3 hi, size_t nt)
+{
+    char a[32], b[32], d[32], e[24];
+    const char *parts[8];
+    size_t i, k = 0;
+    (void)ust_format_real(a, sizeof a, hi.x - lo.x, 4);
+    (void)ust_format_real(b, sizeof b, hi.y - lo.y, 4);
+    (void)ust_format_real(d, sizeof d, hi.z - lo.z, 4);
+    (void)ust_format_fixed(e, sizeof e, (ust_real)nt, 0);
+    parts[0] = "box ";
+    parts[1] = a;
+    parts[2] = " x ";
+    parts[3] = b;
+    parts[4] = " x ";
+    parts[5] = d;
+    parts[6] = " mm, triangles ";
+    parts[7] = e;
+    for (i = 0; i < 8 && k + 1 < cap; i++) {
+        const char *q = parts[i];
+        while (*q != '\0' && k + 1 < cap) {
+            buf[k++] = *q++;
+        }
+    }
+    buf[k] = '\0';
+}
+
+/* The part view of surface sf with the note `text`. */
+static ust_status part_draw(const usti_surf *sf, const char *text, const ust_scene_opts *o,
+                            usti_scene_debug *dbg, ust_image *img, ust_arena *out,
+                            ust_arena *scratch, ust_diag *diag)
 {
     ust_arena_mark mo = ust_arena_save(out), ms = ust_arena_save(scratch);
     usti_canvas c;
     ust_view v;
-    ust_vec3 lo, hi;
     ust_status st;
     int32_t top, fh;
-    char text[128];
     const char *notes[1];
     ust_rgb steel = {176, 184, 200};
-    if (!grid_ok(g) || !usti_bbox(g->pos, (size_t)g->m * g->n, &lo, &hi)) {
-        return ust_diag_set(diag, UST_EINVAL, "part view: the grid needs at least 2 x 2 finite "
-                                              "points");
-    }
     st = usti_canvas_begin(&c, o, true, out, scratch);
     if (st != UST_OK) {
         goto fail;
     }
     usti_part_light(&c.o.light);
     top = usti_canvas_title(&c, "part");
-    box_text(text, sizeof text, lo, hi, g->m, g->n);
     notes[0] = text;
     fh = usti_canvas_notes(&c, notes, 1, false);
-    st = usti_part_view(&c, g, 0, (ust_real)top, (ust_real)c.o.w,
+    st = usti_surf_view(&c, sf, 0, (ust_real)top, (ust_real)c.o.w,
                         (ust_real)((int32_t)c.o.h - top - fh), &v);
     if (st != UST_OK) {
         goto fail;
     }
-    st = usti_draw_surface(&c, &v, g->pos, g->nrm, g->m, g->n, steel, NULL, 0, 1, 255, scratch);
+    st = usti_draw_surf(&c, &v, sf, steel, NULL, 0, 1, 255, scratch);
     if (st != UST_OK) {
         goto fail;
     }
@@ -499,6 +712,61 @@ fail:
     return ust_diag_set(diag, st, "part view: %s", ust_status_str(st));
 }
 
+ust_status usti_scene_part_dbg(const ust_grid *g, const ust_scene_opts *o, usti_scene_debug *dbg,
+                               ust_image *img, ust_arena *out, ust_arena *scratch,
+                               ust_diag *diag)
+{
+    usti_surf sf;
+    ust_vec3 lo, hi;
+    char text[128];
+    if (!grid_ok(g) || !usti_bbox(g->pos, (size_t)g->m * g->n, &lo, &hi)) {
+        return ust_diag_set(diag, UST_EINVAL, "part view: the grid needs at least 2 x 2 finite "
+                                              "points");
+    }
+    box_text(text, sizeof text, lo, hi, g->m, g->n);
+    usti_surf_grid(&sf, g->pos, g->nrm, g->m, g->n);
+    return part_draw(&sf, text, o, dbg, img, out, scratch, diag);
+}
+
+size_t ust_scene_part_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
+{
+    usti_surf sf;
+    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+        return 0;
+    }
+    memset(&sf, 0, sizeof sf);
+    sf.tri = m->tri;
+    sf.nv = m->vertex_count;
+    sf.nt = m->triangle_count;
+    return usti_canvas_scratch_size(o) + usti_surf_mesh_size(m) +
+           usti_surf_draw_scratch_size(&sf, false);
+}
+
+ust_status ust_scene_part_mesh(const ust_mesh *m, const ust_scene_opts *o, ust_image *img,
+                               ust_arena *out, ust_arena *scratch, ust_diag *diag)
+{
+    ust_arena_mark ms = ust_arena_save(scratch);
+    usti_surf sf;
+    ust_vec3 lo, hi;
+    ust_status st;
+    char text[128];
+    st = usti_mesh_check(m, "part view", diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    (void)ust_mesh_bbox(m, &lo, &hi);
+    st = usti_surf_mesh(&sf, m, scratch);
+    if (st != UST_OK) {
+        ust_arena_restore(scratch, ms);
+        return ust_diag_set(diag, st, "part view: %s", st == UST_ENOMEM ? "out of memory"
+                                                                         : ust_status_str(st));
+    }
+    mesh_box_text(text, sizeof text, lo, hi, m->triangle_count);
+    st = part_draw(&sf, text, o, NULL, img, out, scratch, diag);
+    ust_arena_restore(scratch, ms);
+    return st;
+}
+
 /* ---- Scalar fields --------------------------------------------------------------------------- */
 
 void ust_scalar_field_default(ust_scalar_field *f, const ust_real *values, bool per_triangle,
@@ -518,10 +786,21 @@ void ust_scalar_field_default(ust_scalar_field *f, const ust_real *values, bool 
 ust_status ust_scalar_field_range(const ust_scalar_field *f, uint32_t m, uint32_t n,
                                   ust_real *lo, ust_real *hi)
 {
-    size_t k, cnt;
+    if (f == NULL || m < 2 || n < 2) {
+        return UST_EINVAL;
+    }
+    return ust_scalar_field_range_count(f, f->per_triangle ? 2u * (size_t)(m - 1u) * (n - 1u)
+                                                           : (size_t)m * n,
+                                        lo, hi);
+}
+
+ust_status ust_scalar_field_range_count(const ust_scalar_field *f, size_t cnt, ust_real *lo,
+                                        ust_real *hi)
+{
+    size_t k;
     ust_real a = UST_R(0.0), b = UST_R(0.0);
     bool any = false;
-    if (f == NULL || f->values == NULL || m < 2 || n < 2) {
+    if (f == NULL || f->values == NULL || cnt == 0) {
         return UST_EINVAL;
     }
     if (f->category_count > 0) {
@@ -534,7 +813,6 @@ ust_status ust_scalar_field_range(const ust_scalar_field *f, uint32_t m, uint32_
         *hi = f->hi;
         return UST_OK;
     }
-    cnt = f->per_triangle ? 2u * (size_t)(m - 1u) * (n - 1u) : (size_t)m * n;
     for (k = 0; k < cnt; k++) {
         ust_real x = f->values[k];
         if (!usti_isfinite(x)) {
@@ -653,61 +931,52 @@ size_t ust_scene_strain_scratch_size(uint32_t m, uint32_t n, const ust_scene_opt
 }
 
 /* The blank coloured by the field, in the pixel box (bx, by, bw, bh). */
-static void strain_blank(usti_canvas *c, const ust_blank *b, const ust_scalar_field *f,
-                         ust_real lo, ust_real hi, int32_t bx, int32_t by, int32_t bw,
-                         int32_t bh)
+static void strain_blank(usti_canvas *c, const usti_surf *sf, const usti_plane_blank *b,
+                         const ust_scalar_field *f, ust_real lo, ust_real hi, int32_t bx,
+                         int32_t by, int32_t bw, int32_t bh)
 {
     usti_map2 mp;
     ust_raster_style s;
     ust_rgb lut[256], grey = {150, 150, 150};
-    uint32_t m = b->m, n = b->n, i, j;
+    size_t t, i;
+    uint32_t l;
     ust_real inv = UST_R(1.0) / (hi - lo);
-    ust_vec2 bl = b->bbox_min, bu = b->bbox_max;
+    ust_vec2 bl = b->lo, bu = b->hi;
     usti_map2_fit(&mp, bl.x, bl.y, bu.x, bu.y, (ust_real)bx, (ust_real)by, (ust_real)bw,
                   (ust_real)bh);
     ust_raster_style_overlay(&s);
     ust_ramp_lut(f->ramp, f->bands, lut);
-    for (i = 0; i + 1 < m; i++) {
-        for (j = 0; j + 1 < n; j++) {
-            size_t a = (size_t)i * n + j, vi[2][3];
-            int k, q;
-            vi[0][0] = a;
-            vi[0][1] = a + n;
-            vi[0][2] = a + n + 1;
-            vi[1][0] = a;
-            vi[1][1] = a + n + 1;
-            vi[1][2] = a + 1;
-            for (k = 0; k < 2; k++) {
-                size_t t = 2u * ((size_t)i * (n - 1u) + j) + (size_t)k;
-                ust_rvertex v[3];
-                bool nan = false, cat = f->category_count > 0;
-                for (q = 0; q < 3; q++) {
-                    ust_vec2 p = b->pos[vi[k][q]];
-                    ust_real x = f->per_triangle ? f->values[t] : f->values[vi[k][q]];
-                    v[q] = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, grey);
-                    if (!usti_isfinite(x)) {
-                        nan = true;
-                        continue;
-                    }
-                    if (cat) {
-                        if (x >= UST_R(0.0) && x < (ust_real)f->category_count) {
-                            v[q].c = f->category_colours[(unsigned)x];
-                        }
-                    } else {
-                        ust_real tt = (x - lo) * inv;
-                        v[q].s = tt < UST_R(0.0) ? UST_R(0.0) : (tt > UST_R(1.0) ? UST_R(1.0) : tt);
-                    }
+    for (t = 0; t < sf->nt; t++) {
+        size_t vi[3];
+        int q;
+        ust_rvertex v[3];
+        bool nan = false, cat = f->category_count > 0;
+        usti_surf_tri(sf, t, vi);
+        for (q = 0; q < 3; q++) {
+            ust_vec2 p = b->pos[vi[q]];
+            ust_real x = f->per_triangle ? f->values[t] : f->values[vi[q]];
+            v[q] = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, grey);
+            if (!usti_isfinite(x)) {
+                nan = true;
+                continue;
+            }
+            if (cat) {
+                if (x >= UST_R(0.0) && x < (ust_real)f->category_count) {
+                    v[q].c = f->category_colours[(unsigned)x];
                 }
-                s.lut = (cat || nan) ? NULL : lut;
-                s.flags = cat && f->per_triangle ? UST_RS_FLAT : 0;
-                if (nan) {
-                    v[0].c = v[1].c = v[2].c = grey;
-                }
-                ust_raster_tri(&c->r, v, &s);
+            } else {
+                ust_real tt = (x - lo) * inv;
+                v[q].s = tt < UST_R(0.0) ? UST_R(0.0) : (tt > UST_R(1.0) ? UST_R(1.0) : tt);
             }
         }
+        s.lut = (cat || nan) ? NULL : lut;
+        s.flags = cat && f->per_triangle ? UST_RS_FLAT : 0;
+        if (nan) {
+            v[0].c = v[1].c = v[2].c = grey;
+        }
+        ust_raster_tri(&c->r, v, &s);
     }
-    /* The trim line over the colours. */
+    /* The trim line (outline and holes) over the colours. */
     s.lut = NULL;
     s.flags = 0;
     s.width = (ust_real)c->sc + UST_R(0.5);
@@ -717,40 +986,40 @@ static void strain_blank(usti_canvas *c, const ust_blank *b, const ust_scalar_fi
         ust_rvertex e = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0, c->o.foreground);
         ust_raster_line(&c->r, &a, &e, &s);
     }
+    for (l = 0; l < b->loop_count; l++) {
+        size_t k0 = b->loop_start[l], k1 = b->loop_start[l + 1u], k;
+        for (k = k0; k < k1; k++) {
+            ust_vec2 p = b->pos[b->loop_vertex[k]];
+            ust_vec2 q = b->pos[b->loop_vertex[k + 1u < k1 ? k + 1u : k0]];
+            ust_rvertex a = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0,
+                                             c->o.foreground);
+            ust_rvertex e = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0,
+                                             c->o.foreground);
+            ust_raster_line(&c->r, &a, &e, &s);
+        }
+    }
 }
 
-ust_status ust_scene_strain(const ust_grid *g, const ust_blank *b, const ust_scalar_field *f,
-                            const ust_scene_opts *o, ust_image *img, ust_arena *out,
-                            ust_arena *scratch, ust_diag *diag)
+/* The strain view of field f on surface sf (when part) and/or blank b (not NULL). */
+static ust_status strain_draw(const usti_surf *sf, bool part, const usti_plane_blank *b,
+                              const ust_scalar_field *f, const ust_scene_opts *o,
+                              ust_image *img, ust_arena *out, ust_arena *scratch,
+                              ust_diag *diag)
 {
     ust_arena_mark mo = ust_arena_save(out), ms = ust_arena_save(scratch);
     usti_canvas c;
     ust_view v;
-    ust_vec3 lo3, hi3;
     ust_real lo, hi;
     ust_status st;
-    uint32_t m, n;
     int32_t top, strip, pw, ph;
-    if (f == NULL || f->values == NULL || (g == NULL && b == NULL)) {
-        return ust_diag_set(diag, UST_EINVAL, "strain view: no field, or neither part nor blank");
-    }
-    if (g != NULL && !grid_ok(g)) {
-        return ust_diag_set(diag, UST_EINVAL, "strain view: the part grid is empty");
-    }
-    m = g != NULL ? g->m : b->m;
-    n = g != NULL ? g->n : b->n;
-    if (b != NULL && (b->pos == NULL || b->m != m || b->n != n || m < 2 || n < 2)) {
-        return ust_diag_set(diag, UST_EINVAL, "strain view: the blank is not %u x %u",
-                            (unsigned)m, (unsigned)n);
-    }
     if (f->category_count > 0 && f->category_colours == NULL) {
         return ust_diag_set(diag, UST_EINVAL, "strain view: categories without colours");
     }
-    st = ust_scalar_field_range(f, m, n, &lo, &hi);
+    st = ust_scalar_field_range_count(f, f->per_triangle ? sf->nt : sf->nv, &lo, &hi);
     if (st != UST_OK) {
         return ust_diag_set(diag, st, "strain view: the field has no finite value");
     }
-    st = usti_canvas_begin(&c, o, g != NULL, out, scratch);
+    st = usti_canvas_begin(&c, o, part, out, scratch);
     if (st != UST_OK) {
         goto fail;
     }
@@ -767,16 +1036,12 @@ ust_status ust_scene_strain(const ust_grid *g, const ust_blank *b, const ust_sca
         st = UST_EINVAL;
         goto fail;
     }
-    if (g != NULL) {
+    if (part) {
         int32_t w3 = b != NULL ? pw / 2 : pw;
-        if (!usti_bbox(g->pos, (size_t)m * n, &lo3, &hi3)) {
-            st = UST_EINVAL;
-            goto fail;
-        }
-        st = usti_part_view(&c, g, 0, (ust_real)top, (ust_real)w3, (ust_real)ph, &v);
+        st = usti_surf_view(&c, sf, 0, (ust_real)top, (ust_real)w3, (ust_real)ph, &v);
         if (st == UST_OK) {
             ust_rgb steel = {176, 184, 200};
-            st = usti_draw_surface(&c, &v, g->pos, g->nrm, m, n, steel, f, lo, hi, 255, scratch);
+            st = usti_draw_surf(&c, &v, sf, steel, f, lo, hi, 255, scratch);
         }
         if (st != UST_OK) {
             goto fail;
@@ -784,11 +1049,12 @@ ust_status ust_scene_strain(const ust_grid *g, const ust_blank *b, const ust_sca
         if (b != NULL) {
             (void)ust_raster_text(&c.r, 4 * c.sc, top, "on the part", c.o.foreground, c.sc);
             (void)ust_raster_text(&c.r, w3 + 4 * c.sc, top, "on the blank", c.o.foreground, c.sc);
-            strain_blank(&c, b, f, lo, hi, w3 + 8 * c.sc, top + 14 * c.sc, pw - w3 - 16 * c.sc,
-                         ph - 22 * c.sc);
+            strain_blank(&c, sf, b, f, lo, hi, w3 + 8 * c.sc, top + 14 * c.sc,
+                         pw - w3 - 16 * c.sc, ph - 22 * c.sc);
         }
     } else {
-        strain_blank(&c, b, f, lo, hi, 8 * c.sc, top + 4 * c.sc, pw - 16 * c.sc, ph - 12 * c.sc);
+        strain_blank(&c, sf, b, f, lo, hi, 8 * c.sc, top + 4 * c.sc, pw - 16 * c.sc,
+                     ph - 12 * c.sc);
     }
     field_legend(&c, f, lo, hi, pw + 4 * c.sc, top + 4 * c.sc);
     ust_arena_restore(scratch, ms);
@@ -798,4 +1064,110 @@ fail:
     ust_arena_restore(scratch, ms);
     ust_arena_restore(out, mo);
     return ust_diag_set(diag, st, "strain view: %s", ust_status_str(st));
+}
+
+ust_status ust_scene_strain(const ust_grid *g, const ust_blank *b, const ust_scalar_field *f,
+                            const ust_scene_opts *o, ust_image *img, ust_arena *out,
+                            ust_arena *scratch, ust_diag *diag)
+{
+    usti_surf sf;
+    usti_plane_blank pb;
+    ust_vec3 lo3, hi3;
+    uint32_t m, n;
+    if (f == NULL || f->values == NULL || (g == NULL && b == NULL)) {
+        return ust_diag_set(diag, UST_EINVAL, "strain view: no field, or neither part nor blank");
+    }
+    if (g != NULL && !grid_ok(g)) {
+        return ust_diag_set(diag, UST_EINVAL, "strain view: the part grid is empty");
+    }
+    m = g != NULL ? g->m : b->m;
+    n = g != NULL ? g->n : b->n;
+    if (b != NULL && (b->pos == NULL || b->m != m || b->n != n || m < 2 || n < 2)) {
+        return ust_diag_set(diag, UST_EINVAL, "strain view: the blank is not %u x %u",
+                            (unsigned)m, (unsigned)n);
+    }
+    if (g != NULL && !usti_bbox(g->pos, (size_t)m * n, &lo3, &hi3)) {
+        return ust_diag_set(diag, UST_EINVAL, "strain view: %s", ust_status_str(UST_EINVAL));
+    }
+    usti_surf_grid(&sf, g != NULL ? g->pos : NULL, g != NULL ? g->nrm : NULL, m, n);
+    if (b != NULL) {
+        memset(&pb, 0, sizeof pb);
+        pb.pos = b->pos;
+        pb.lo = b->bbox_min;
+        pb.hi = b->bbox_max;
+        pb.outline = b->outline;
+        pb.outline_count = b->outline_count;
+    }
+    return strain_draw(&sf, g != NULL, b != NULL ? &pb : NULL, f, o, img, out, scratch, diag);
+}
+
+size_t ust_scene_strain_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
+{
+    usti_surf sf;
+    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+        return 0;
+    }
+    memset(&sf, 0, sizeof sf);
+    sf.tri = m->tri;
+    sf.nv = m->vertex_count;
+    sf.nt = m->triangle_count;
+    return usti_canvas_scratch_size(o) + usti_surf_mesh_size(m) +
+           usti_surf_draw_scratch_size(&sf, false) + ust_arena_cost(sf.nt * sizeof(ust_rgb));
+}
+
+/* The plane blank of mesh blank b (NULL-safe: false when it does not match mesh m). */
+bool usti_mesh_plane_blank(const ust_mesh_blank *b, const ust_mesh *m, usti_plane_blank *pb)
+{
+    if (b == NULL || b->pos == NULL || b->vertex_count != m->vertex_count ||
+        b->triangle_count != m->triangle_count ||
+        (b->loop_count > 0 && (b->loop_start == NULL || b->loop_vertex == NULL))) {
+        return false;
+    }
+    memset(pb, 0, sizeof *pb);
+    pb->pos = b->pos;
+    pb->lo = b->bbox_min;
+    pb->hi = b->bbox_max;
+    pb->loop_count = b->loop_count;
+    pb->loop_start = b->loop_start;
+    pb->loop_vertex = b->loop_vertex;
+    return true;
+}
+
+ust_status ust_scene_strain_mesh(const ust_mesh *m, bool part, const ust_mesh_blank *b,
+                                 const ust_scalar_field *f, const ust_scene_opts *o,
+                                 ust_image *img, ust_arena *out, ust_arena *scratch,
+                                 ust_diag *diag)
+{
+    ust_arena_mark ms = ust_arena_save(scratch);
+    usti_surf sf;
+    usti_plane_blank pb;
+    ust_status st;
+    if (f == NULL || f->values == NULL || (!part && b == NULL)) {
+        return ust_diag_set(diag, UST_EINVAL, "strain view: no field, or neither part nor blank");
+    }
+    st = usti_mesh_check(m, "strain view", diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    if (b != NULL && !usti_mesh_plane_blank(b, m, &pb)) {
+        return ust_diag_set(diag, UST_EINVAL, "strain view: the blank is not of the mesh (%u "
+                                              "vertices, %u triangles)",
+                            (unsigned)m->vertex_count, (unsigned)m->triangle_count);
+    }
+    if (part) {
+        st = usti_surf_mesh(&sf, m, scratch);
+        if (st != UST_OK) {
+            ust_arena_restore(scratch, ms);
+            return ust_diag_set(diag, st, "strain view: %s", ust_status_str(st));
+        }
+    } else {
+        memset(&sf, 0, sizeof sf);
+        sf.pos = m->pos;
+        sf.nv = m->vertex_count;
+        sf.tri = m->tri;
+        sf.nt = m->triangle_count;
+    }
+    st = strain_draw(&sf, part, b != NULL ? &pb : NULL, f, o, img, out, scratch, diag);
+    ust_arena_restore(scratch, ms);
+    return st;
 }

@@ -38,21 +38,41 @@ static bool dim_ok(ust_real v)
     return usti_isfinite(v) && v >= UST_R(0.0);
 }
 
+/* The assembly around the part's box [lo, hi]. */
+static ust_status dieset_box(ust_vec3 lo, ust_vec3 hi, const ust_dieset_dims *d, ust_dieset *ds,
+                             ust_diag *diag);
+
 ust_status ust_dieset_compute(const ust_grid *g, const ust_dieset_dims *d, ust_dieset *ds,
                               ust_diag *diag)
 {
+    ust_vec3 lo, hi;
+    if (g == NULL || g->pos == NULL || g->m < 2 || g->n < 2 ||
+        !usti_bbox(g->pos, (size_t)g->m * g->n, &lo, &hi)) {
+        return ust_diag_set(diag, UST_EINVAL, "die set: the part grid is empty");
+    }
+    return dieset_box(lo, hi, d, ds, diag);
+}
+
+ust_status ust_dieset_compute_mesh(const ust_mesh *m, const ust_dieset_dims *d, ust_dieset *ds,
+                                   ust_diag *diag)
+{
+    ust_vec3 lo, hi;
+    if (m == NULL || m->pos == NULL || m->triangle_count < 1 || !ust_mesh_bbox(m, &lo, &hi)) {
+        return ust_diag_set(diag, UST_EINVAL, "die set: the part mesh is empty");
+    }
+    return dieset_box(lo, hi, d, ds, diag);
+}
+
+static ust_status dieset_box(ust_vec3 lo, ust_vec3 hi, const ust_dieset_dims *d, ust_dieset *ds,
+                             ust_diag *diag)
+{
     ust_dieset_dims dd;
     ust_dieset r;
-    ust_vec3 lo, hi;
     ust_real yp, gap;
     if (d == NULL) {
         ust_dieset_dims_default(&dd);
     } else {
         dd = *d;
-    }
-    if (g == NULL || g->pos == NULL || g->m < 2 || g->n < 2 ||
-        !usti_bbox(g->pos, (size_t)g->m * g->n, &lo, &hi)) {
-        return ust_diag_set(diag, UST_EINVAL, "die set: the part grid is empty");
     }
     if (!dim_ok(dd.punch_holder_thickness) || !dim_ok(dd.die_holder_thickness) ||
         !dim_ok(dd.holder_margin) || !dim_ok(dd.flange_width) || !dim_ok(dd.flange_thickness) ||
@@ -96,6 +116,9 @@ ust_status ust_dieset_compute(const ust_grid *g, const ust_dieset_dims *d, ust_d
 }
 
 /* ---- Primitives ------------------------------------------------------------------------ */
+
+/* Most boundary edges of a mesh tool's wall drawn at once. */
+#define WALL_CHUNK 4096u
 
 typedef struct dctx {
     usti_canvas *c;
@@ -222,17 +245,20 @@ static size_t loop_index(uint32_t m, uint32_t n, size_t k)
     return b - k; /* (0, n - 1 - k) */
 }
 
-/* A tool block: the working face `face` (m x n, offset by dz), the flat back at z_back,
- * and the walls between their boundaries (7.5.2: primitives stitched together). */
-static ust_status draw_tool(dctx *x, const ust_vec3 *face, const ust_vec3 *nrm, uint32_t m,
-                            uint32_t n, ust_real dz, ust_real z_back, ust_rgb col)
+/* A tool block: the working face (surface sf at positions `face`, offset by dz), the flat
+ * back at z_back, and the walls between their boundaries (7.5.2: primitives stitched
+ * together): the grid's boundary loop, or every boundary loop of a mesh. */
+static ust_status draw_tool(dctx *x, const usti_surf *sf, const ust_vec3 *face,
+                            const ust_vec3 *nrm, ust_real dz, ust_real z_back, ust_rgb col)
 {
     ust_arena_mark mk = ust_arena_save(x->scratch);
-    size_t nv = (size_t)m * n, nl = 2u * ((size_t)m - 1u) + 2u * ((size_t)n - 1u), i;
-    ust_vec3 *p = UST_NEW(x->scratch, ust_vec3, nv);
-    ust_vec3 *w = UST_NEW(x->scratch, ust_vec3, 2u * (nl + 1u));
+    size_t nv = sf->nv, nl, i;
+    uint32_t l, nloops = sf->tri == NULL ? 1u : sf->loop_count;
+    ust_vec3 *p = UST_NEW(x->scratch, ust_vec3, nv), *w;
     ust_draw_mesh mm;
     ust_status st;
+    nl = sf->tri == NULL ? 2u * ((size_t)sf->m - 1u) + 2u * ((size_t)sf->n - 1u) : WALL_CHUNK;
+    w = UST_NEW(x->scratch, ust_vec3, 2u * (nl + 1u));
     if (p == NULL || w == NULL) {
         ust_arena_restore(x->scratch, mk);
         return UST_ENOMEM;
@@ -244,8 +270,13 @@ static ust_status draw_tool(dctx *x, const ust_vec3 *face, const ust_vec3 *nrm, 
     mm.pos = p;
     mm.nrm = nrm;
     mm.vertex_count = nv;
-    mm.grid_m = m;
-    mm.grid_n = n;
+    if (sf->tri != NULL) {
+        mm.tri = sf->tri;
+        mm.tri_count = sf->nt;
+    } else {
+        mm.grid_m = sf->m;
+        mm.grid_n = sf->n;
+    }
     mm.colour = col;
     st = draw_mesh(x, &mm, nrm != NULL);
     if (st == UST_OK) {
@@ -254,44 +285,60 @@ static ust_status draw_tool(dctx *x, const ust_vec3 *face, const ust_vec3 *nrm, 
         }
         st = draw_mesh(x, &mm, false);
     }
-    if (st == UST_OK) {
-        /* Walls: a 2 x (nl + 1) grid, row 0 on the face boundary, row 1 on the back. */
-        for (i = 0; i <= nl; i++) {
-            ust_vec3 q = face[loop_index(m, n, i % nl)];
-            w[i] = usti_v3(q.x, q.y, q.z + dz);
-            w[nl + 1u + i] = usti_v3(q.x, q.y, z_back);
+    for (l = 0; st == UST_OK && l < nloops; l++) {
+        /* Walls: a 2 x (k + 1) grid, row 0 on the face boundary, row 1 on the back; a
+         * mesh's loops in pieces of at most WALL_CHUNK edges. */
+        size_t len = sf->tri == NULL ? nl : (size_t)sf->loop_start[l + 1u] - sf->loop_start[l];
+        size_t s0;
+        if (len < 2) {
+            continue;
         }
-        memset(&mm, 0, sizeof mm);
-        mm.pos = w;
-        mm.vertex_count = 2u * (nl + 1u);
-        mm.grid_m = 2;
-        mm.grid_n = (uint32_t)(nl + 1u);
-        mm.colour = col;
-        st = draw_mesh(x, &mm, false);
+        for (s0 = 0; st == UST_OK && s0 < len; s0 += nl) {
+            size_t k = len - s0 < nl ? len - s0 : nl;
+            for (i = 0; i <= k; i++) {
+                size_t at = (s0 + i) % len;
+                ust_vec3 q = face[sf->tri == NULL ? loop_index(sf->m, sf->n, at)
+                                                  : sf->loop_vertex[sf->loop_start[l] + at]];
+                w[i] = usti_v3(q.x, q.y, q.z + dz);
+                w[k + 1u + i] = usti_v3(q.x, q.y, z_back);
+            }
+            memset(&mm, 0, sizeof mm);
+            mm.pos = w;
+            mm.vertex_count = 2u * (k + 1u);
+            mm.grid_m = 2;
+            mm.grid_n = (uint32_t)(k + 1u);
+            mm.colour = col;
+            st = draw_mesh(x, &mm, false);
+        }
     }
     ust_arena_restore(x->scratch, mk);
     return st;
 }
 
-size_t ust_scene_dieset_scratch_size(uint32_t m, uint32_t n, const ust_scene_opts *o)
+/* The scratch of the die set and forming views of surface sf (tri or grid) whose walls
+ * are drawn nl edges at a time, plus `extra` (a mesh's adjacency and lines). */
+static size_t dieset_scratch(const usti_surf *sf, size_t nl, size_t extra,
+                             const ust_scene_opts *o)
 {
-    size_t nv, nl, tool, cyl, sheet;
+    size_t nv = sf->nv, tool, cyl, sheet;
     ust_draw_mesh mesh;
     ust_mesh_style s;
-    if (m < 2 || n < 2) {
-        return 0;
-    }
-    nv = (size_t)m * n;
-    nl = 2u * ((size_t)m - 1u) + 2u * ((size_t)n - 1u);
     memset(&mesh, 0, sizeof mesh);
     ust_mesh_style_default(&s, NULL);
     s.sort = true;
-    mesh.grid_m = m;
-    mesh.grid_n = n;
+    if (sf->tri != NULL) {
+        mesh.tri = sf->tri;
+        mesh.tri_count = sf->nt;
+    } else {
+        mesh.grid_m = sf->m;
+        mesh.grid_n = sf->n;
+    }
     mesh.vertex_count = nv;
     tool = ust_arena_cost(nv * sizeof(ust_vec3)) +
            ust_arena_cost(2u * (nl + 1u) * sizeof(ust_vec3)) +
            ust_raster_mesh_scratch_size(&mesh, &s);
+    mesh.tri = NULL;
+    mesh.tri_count = 0;
     mesh.grid_m = 2;
     mesh.grid_n = (uint32_t)(nl + 1u);
     mesh.vertex_count = 2u * (nl + 1u);
@@ -308,11 +355,35 @@ size_t ust_scene_dieset_scratch_size(uint32_t m, uint32_t n, const ust_scene_opt
           ust_arena_cost(6u * CYL_SEG * sizeof(uint32_t)) +
           ust_raster_mesh_scratch_size(&mesh, &s) +
           ust_arena_cost(2u * CYL_SEG * (sizeof(ust_real) + sizeof(uint32_t)) * 2u);
-    sheet = usti_surface_scratch_size(m, n, true);
+    sheet = usti_surf_draw_scratch_size(sf, true);
     tool = tool > cyl ? tool : cyl;
     tool = tool > sheet ? tool : sheet;
     /* the canvas, the tool normals, the forming sheet, and the largest primitive */
-    return usti_canvas_scratch_size(o) + 2u * ust_arena_cost(nv * sizeof(ust_vec3)) + tool;
+    return extra + usti_canvas_scratch_size(o) + 2u * ust_arena_cost(nv * sizeof(ust_vec3)) +
+           tool;
+}
+
+size_t ust_scene_dieset_scratch_size(uint32_t m, uint32_t n, const ust_scene_opts *o)
+{
+    usti_surf sf;
+    if (m < 2 || n < 2) {
+        return 0;
+    }
+    usti_surf_grid(&sf, NULL, NULL, m, n);
+    return dieset_scratch(&sf, 2u * ((size_t)m - 1u) + 2u * ((size_t)n - 1u), 0, o);
+}
+
+size_t ust_scene_dieset_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
+{
+    usti_surf sf;
+    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+        return 0;
+    }
+    memset(&sf, 0, sizeof sf);
+    sf.tri = m->tri;
+    sf.nv = m->vertex_count;
+    sf.nt = m->triangle_count;
+    return dieset_scratch(&sf, WALL_CHUNK, usti_surf_mesh_size(m), o);
 }
 
 size_t ust_scene_forming_scratch_size(uint32_t m, uint32_t n, const ust_scene_opts *o)
@@ -343,7 +414,7 @@ typedef struct deferred {
 /* Draws the whole assembly with the punch side raised by `lift` and the sheet `sheet`
  * (m x n; may be the part itself). */
 static ust_status draw_assembly(usti_canvas *c, const ust_view *v, const ust_dieset *ds,
-                                const ust_grid *g, const ust_vec3 *gn, const ust_vec3 *sheet,
+                                const usti_surf *g, const ust_vec3 *gn, const ust_vec3 *sheet,
                                 ust_real lift, ust_arena *scratch)
 {
     const ust_dieset_dims *d = &ds->dims;
@@ -378,14 +449,14 @@ static ust_status draw_assembly(usti_canvas *c, const ust_view *v, const ust_die
         }
     }
     if (st == UST_OK) {
-        st = draw_tool(&x, g->pos, gn, g->m, g->n, 0, ds->z_die_bottom, tool);
+        st = draw_tool(&x, g, g->pos, gn, 0, ds->z_die_bottom, tool);
     }
     if (st == UST_OK) {
         /* The sheet, a little above the die face so it is not hidden in it. */
-        ust_grid sg = *g;
+        usti_surf sg = *g;
         ust_arena_mark mk = ust_arena_save(scratch);
-        ust_vec3 *sp = UST_NEW(scratch, ust_vec3, (size_t)g->m * g->n);
-        size_t k, nv = (size_t)g->m * g->n;
+        ust_vec3 *sp = UST_NEW(scratch, ust_vec3, g->nv);
+        size_t k, nv = g->nv;
         ust_scene_opts keep = c->o;
         if (sp == NULL) {
             return UST_ENOMEM;
@@ -394,9 +465,9 @@ static ust_status draw_assembly(usti_canvas *c, const ust_view *v, const ust_die
             sp[k] = usti_v3(sheet[k].x, sheet[k].y, sheet[k].z + d->clearance * UST_R(0.5));
         }
         sg.pos = sp;
+        sg.nrm = sheet == g->pos ? gn : NULL;
         c->o.grid_lines = true;
-        st = usti_draw_surface(c, v, sp, sheet == g->pos ? gn : NULL, sg.m, sg.n, part, NULL, 0,
-                               1, 255, scratch);
+        st = usti_draw_surf(c, v, &sg, part, NULL, 0, 1, 255, scratch);
         c->o = keep;
         ust_arena_restore(scratch, mk);
     }
@@ -442,7 +513,7 @@ static ust_status draw_assembly(usti_canvas *c, const ust_view *v, const ust_die
                                (q[i].lo.y + q[i].hi.y) * UST_R(0.5), q[i].lo.z, q[i].hi.z, r_bush,
                                bushing);
         } else {
-            st = draw_tool(&x, g->pos, gn, g->m, g->n, d->clearance + lift, zph0, tool);
+            st = draw_tool(&x, g, g->pos, gn, d->clearance + lift, zph0, tool);
         }
     }
     return st;
@@ -591,8 +662,8 @@ static ust_vec3 side_edge(const ust_view *v, ust_vec3 lo, ust_vec3 hi, ust_real 
 }
 
 /* The common body of the die set and forming views. */
-static ust_status dieset_view(const ust_grid *g, const ust_vec3 *sheet, ust_real w,
-                              const ust_dieset_dims *d, const ust_scene_opts *o, bool forming,
+static ust_status dieset_view(const usti_surf *g, const ust_dieset *dsp, const ust_vec3 *sheet,
+                              ust_real w, const ust_scene_opts *o, bool forming,
                               usti_scene_debug *dbg, ust_image *img, ust_arena *out,
                               ust_arena *scratch, ust_diag *diag)
 {
@@ -608,10 +679,7 @@ static ust_status dieset_view(const ust_grid *g, const ust_vec3 *sheet, ust_real
     const char *notes[2];
     int32_t fh;
     size_t k = 0;
-    st = ust_dieset_compute(g, d, &ds, diag);
-    if (st != UST_OK) {
-        return st;
-    }
+    ds = *dsp;
     st = usti_canvas_begin(&c, o, true, out, scratch);
     if (st != UST_OK) {
         goto fail;
@@ -627,20 +695,20 @@ static ust_status dieset_view(const ust_grid *g, const ust_vec3 *sheet, ust_real
         hi.x += IN_MM * UST_R(1.4);
         hi.y += IN_MM * UST_R(1.4);
     }
-    gn = UST_NEW(scratch, ust_vec3, (size_t)g->m * g->n);
+    gn = UST_NEW(scratch, ust_vec3, g->nv);
     if (gn == NULL) {
         st = UST_ENOMEM;
         goto fail;
     }
     if (g->nrm != NULL) {
-        memcpy(gn, g->nrm, (size_t)g->m * g->n * sizeof(ust_vec3));
+        memcpy(gn, g->nrm, g->nv * sizeof(ust_vec3));
     } else {
-        usti_grid_normals(g->pos, g->m, g->n, gn);
+        usti_surf_normals(g, gn);
     }
     lift = ds.dims.opening;
     if (forming) {
         /* The punch descends with w and never cuts into the sheet. */
-        size_t i, nv = (size_t)g->m * g->n;
+        size_t i, nv = g->nv;
         lift = (UST_R(1.0) - w) * ds.dims.opening;
         for (i = 0; i < nv; i++) {
             lift = usti_max(lift, sheet[i].z - g->pos[i].z);
@@ -709,7 +777,7 @@ static ust_status dieset_view(const ust_grid *g, const ust_vec3 *sheet, ust_real
         L.area = usti_rect_make(0, top, (int32_t)c.o.w, (int32_t)c.o.h - fh);
         {
             /* The sheet's screen box: no label over the part. */
-            size_t i, nv = (size_t)g->m * g->n;
+            size_t i, nv = g->nv;
             bool any = false;
             for (i = 0; i < nv; i++) {
                 ust_vec3 q;
@@ -846,13 +914,32 @@ ust_status usti_scene_dieset_dbg(const ust_grid *g, const ust_dieset_dims *d,
                                  const ust_scene_opts *o, usti_scene_debug *dbg, ust_image *img,
                                  ust_arena *out, ust_arena *scratch, ust_diag *diag)
 {
+    usti_surf sf;
+    ust_dieset ds;
+    ust_status st;
     if (g == NULL || g->pos == NULL) {
         return ust_diag_set(diag, UST_EINVAL, "die set: no part grid");
     }
     if (dbg != NULL) {
         memset(dbg, 0, sizeof *dbg);
     }
-    return dieset_view(g, g->pos, UST_R(1.0), d, o, false, dbg, img, out, scratch, diag);
+    st = ust_dieset_compute(g, d, &ds, diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    usti_surf_grid(&sf, g->pos, g->nrm, g->m, g->n);
+    return dieset_view(&sf, &ds, g->pos, UST_R(1.0), o, false, dbg, img, out, scratch, diag);
+}
+
+/* The sheet at w, (1 - w) start + w part vertex by vertex, into sheet[0..nv-1]. */
+static void forming_sheet(const ust_vec3 *start, const ust_vec3 *part, size_t nv, ust_real w,
+                          ust_vec3 *sheet)
+{
+    size_t i;
+    for (i = 0; i < nv; i++) {
+        ust_vec3 a = start[i], b = part[i];
+        sheet[i] = usti_v3(a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z));
+    }
 }
 
 ust_status ust_scene_forming(const ust_grid *part, const ust_grid *start, ust_real w,
@@ -862,7 +949,9 @@ ust_status ust_scene_forming(const ust_grid *part, const ust_grid *start, ust_re
     ust_arena_mark ms = ust_arena_save(scratch);
     ust_vec3 *sheet;
     ust_status st;
-    size_t i, nv;
+    size_t nv;
+    ust_dieset ds;
+    usti_surf sf;
     if (part == NULL || part->pos == NULL || start == NULL || start->pos == NULL ||
         start->m != part->m || start->n != part->n || part->m < 2 || part->n < 2 ||
         !usti_isfinite(w)) {
@@ -872,6 +961,10 @@ ust_status ust_scene_forming(const ust_grid *part, const ust_grid *start, ust_re
                             part != NULL ? (unsigned)part->m : 0u,
                             part != NULL ? (unsigned)part->n : 0u);
     }
+    st = ust_dieset_compute(part, d, &ds, diag);
+    if (st != UST_OK) {
+        return st;
+    }
     w = w < UST_R(0.0) ? UST_R(0.0) : (w > UST_R(1.0) ? UST_R(1.0) : w);
     nv = (size_t)part->m * part->n;
     /* The sheet sits at the bottom of scratch, below everything the view allocates. */
@@ -879,24 +972,125 @@ ust_status ust_scene_forming(const ust_grid *part, const ust_grid *start, ust_re
     if (sheet == NULL) {
         return ust_diag_set(diag, UST_ENOMEM, "forming view: out of memory");
     }
-    for (i = 0; i < nv; i++) {
-        ust_vec3 a = start->pos[i], b = part->pos[i];
-        sheet[i] = usti_v3(a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z));
-    }
-    st = dieset_view(part, sheet, w, d, o, true, NULL, img, out, scratch, diag);
+    forming_sheet(start->pos, part->pos, nv, w, sheet);
+    usti_surf_grid(&sf, part->pos, part->nrm, part->m, part->n);
+    st = dieset_view(&sf, &ds, sheet, w, o, true, NULL, img, out, scratch, diag);
     ust_arena_restore(scratch, ms);
     return st;
 }
 
+/* The die set (start NULL) or forming (start given) view of mesh m. */
+static ust_status mesh_dieset_view(const ust_mesh *m, const ust_vec3 *start, ust_real w,
+                                   const ust_dieset_dims *d, const ust_scene_opts *o,
+                                   ust_image *img, ust_arena *out, ust_arena *scratch,
+                                   ust_diag *diag)
+{
+    ust_arena_mark ms = ust_arena_save(scratch);
+    const char *name = start != NULL ? "forming view" : "die set view";
+    ust_vec3 *sheet = NULL;
+    ust_dieset ds;
+    usti_surf sf;
+    ust_status st = usti_mesh_check(m, name, diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    if (!usti_isfinite(w)) {
+        return ust_diag_set(diag, UST_EINVAL, "%s: w is not finite", name);
+    }
+    st = ust_dieset_compute_mesh(m, d, &ds, diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    w = w < UST_R(0.0) ? UST_R(0.0) : (w > UST_R(1.0) ? UST_R(1.0) : w);
+    if (start != NULL) {
+        sheet = UST_NEW(scratch, ust_vec3, m->vertex_count);
+        if (sheet == NULL) {
+            return ust_diag_set(diag, UST_ENOMEM, "%s: out of memory", name);
+        }
+        forming_sheet(start, m->pos, m->vertex_count, w, sheet);
+    }
+    st = usti_surf_mesh(&sf, m, scratch);
+    if (st == UST_OK) {
+        st = dieset_view(&sf, &ds, sheet != NULL ? sheet : m->pos, start != NULL ? w : UST_R(1.0),
+                         o, start != NULL, NULL, img, out, scratch, diag);
+    } else {
+        st = ust_diag_set(diag, st, "%s: %s", name, ust_status_str(st));
+    }
+    ust_arena_restore(scratch, ms);
+    return st;
+}
+
+ust_status ust_scene_dieset_mesh(const ust_mesh *m, const ust_dieset_dims *d,
+                                 const ust_scene_opts *o, ust_image *img, ust_arena *out,
+                                 ust_arena *scratch, ust_diag *diag)
+{
+    return mesh_dieset_view(m, NULL, UST_R(1.0), d, o, img, out, scratch, diag);
+}
+
+ust_status ust_scene_forming_mesh(const ust_mesh *m, const ust_vec3 *start, ust_real w,
+                                  const ust_dieset_dims *d, const ust_scene_opts *o,
+                                  ust_image *img, ust_arena *out, ust_arena *scratch,
+                                  ust_diag *diag)
+{
+    if (start == NULL) {
+        return ust_diag_set(diag, UST_EINVAL, "forming view: no start sheet");
+    }
+    return mesh_dieset_view(m, start, w, d, o, img, out, scratch, diag);
+}
+
 /* ---- Start sheets ---------------------------------------------------------------------- */
 
-static ust_real plane_z(const ust_grid *part, bool thesis_min_z)
+static ust_real plane_z(const ust_vec3 *pos, size_t nv, bool thesis_min_z)
 {
     ust_vec3 lo, hi;
-    if (!usti_bbox(part->pos, (size_t)part->m * part->n, &lo, &hi)) {
+    if (!usti_bbox(pos, nv, &lo, &hi)) {
         return UST_R(0.0);
     }
     return thesis_min_z ? lo.z : hi.z;
+}
+
+/* The blank points b[0..nv-1] moved rigidly onto the footprint (x, y) of the part points
+ * p by least squares, at height z, into pos (which may serve as the footprint's storage:
+ * the inverse direction of ust_scene_blank's alignment). */
+static void blank_on_plane(const ust_vec3 *part, const ust_vec2 *b, size_t nv, ust_real z,
+                           ust_vec3 *pos)
+{
+    size_t i;
+    ust_real cs, sn;
+    ust_vec2 t;
+    for (i = 0; i < nv; i++) {
+        pos[i] = usti_v3(part[i].x, part[i].y, 0);
+    }
+    {
+        /* Least squares over pairs (blank -> footprint), accumulated in place. */
+        ust_real ax = 0, ay = 0, bx = 0, by = 0, sd = 0, sx = 0, inv = UST_R(1.0) / (ust_real)nv,
+                 ang;
+        for (i = 0; i < nv; i++) {
+            ax += b[i].x;
+            ay += b[i].y;
+            bx += pos[i].x;
+            by += pos[i].y;
+        }
+        ax *= inv;
+        ay *= inv;
+        bx *= inv;
+        by *= inv;
+        for (i = 0; i < nv; i++) {
+            ust_real px = b[i].x - ax, py = b[i].y - ay;
+            ust_real qx = pos[i].x - bx, qy = pos[i].y - by;
+            sd += px * qx + py * qy;
+            sx += px * qy - py * qx;
+        }
+        ang = usti_atan2(sx, sd);
+        cs = usti_cos(ang);
+        sn = usti_sin(ang);
+        t.x = bx - (cs * ax - sn * ay);
+        t.y = by - (sn * ax + cs * ay);
+    }
+    for (i = 0; i < nv; i++) {
+        ust_vec2 p = b[i];
+        pos[i] = usti_v3(cs * p.x - sn * p.y + t.x, sn * p.x + cs * p.y + t.y, z);
+    }
 }
 
 ust_status ust_forming_flat_start(const ust_grid *part, bool thesis_min_z, ust_vec3 *pos,
@@ -908,7 +1102,7 @@ ust_status ust_forming_flat_start(const ust_grid *part, bool thesis_min_z, ust_v
         return UST_EINVAL;
     }
     nv = (size_t)part->m * part->n;
-    z = plane_z(part, thesis_min_z);
+    z = plane_z(part->pos, nv, thesis_min_z);
     for (i = 0; i < nv; i++) {
         pos[i] = usti_v3(part->pos[i].x, part->pos[i].y, z);
     }
@@ -921,52 +1115,43 @@ ust_status ust_forming_flat_start(const ust_grid *part, bool thesis_min_z, ust_v
 ust_status ust_forming_blank_start(const ust_grid *part, const ust_blank *b, bool thesis_min_z,
                                    ust_vec3 *pos, ust_grid *start)
 {
-    size_t i, nv;
-    ust_real z, cs, sn;
-    ust_vec2 t;
+    size_t nv;
     if (part == NULL || part->pos == NULL || b == NULL || b->pos == NULL || pos == NULL ||
         b->m != part->m || b->n != part->n || part->m < 2 || part->n < 2) {
         return UST_EINVAL;
     }
     nv = (size_t)part->m * part->n;
-    z = plane_z(part, thesis_min_z);
-    /* Align the blank onto the footprint (x, y of the part): the inverse direction of
-     * ust_scene_blank's alignment. pos[] serves as temporary storage for the footprint. */
-    for (i = 0; i < nv; i++) {
-        pos[i] = usti_v3(part->pos[i].x, part->pos[i].y, 0);
-    }
-    {
-        /* Least squares over pairs (blank -> footprint), accumulated in place. */
-        ust_real ax = 0, ay = 0, bx = 0, by = 0, sd = 0, sx = 0, inv = UST_R(1.0) / (ust_real)nv,
-                 ang;
-        for (i = 0; i < nv; i++) {
-            ax += b->pos[i].x;
-            ay += b->pos[i].y;
-            bx += pos[i].x;
-            by += pos[i].y;
-        }
-        ax *= inv;
-        ay *= inv;
-        bx *= inv;
-        by *= inv;
-        for (i = 0; i < nv; i++) {
-            ust_real px = b->pos[i].x - ax, py = b->pos[i].y - ay;
-            ust_real qx = pos[i].x - bx, qy = pos[i].y - by;
-            sd += px * qx + py * qy;
-            sx += px * qy - py * qx;
-        }
-        ang = usti_atan2(sx, sd);
-        cs = usti_cos(ang);
-        sn = usti_sin(ang);
-        t.x = bx - (cs * ax - sn * ay);
-        t.y = by - (sn * ax + cs * ay);
-    }
-    for (i = 0; i < nv; i++) {
-        ust_vec2 p = b->pos[i];
-        pos[i] = usti_v3(cs * p.x - sn * p.y + t.x, sn * p.x + cs * p.y + t.y, z);
-    }
+    blank_on_plane(part->pos, b->pos, nv, plane_z(part->pos, nv, thesis_min_z), pos);
     *start = *part;
     start->pos = pos;
     start->nrm = NULL;
+    return UST_OK;
+}
+
+ust_status ust_forming_flat_start_mesh(const ust_mesh *m, bool thesis_min_z, ust_vec3 *pos)
+{
+    size_t i;
+    ust_real z;
+    ust_vec3 lo, hi;
+    if (m == NULL || m->pos == NULL || pos == NULL || !ust_mesh_bbox(m, &lo, &hi)) {
+        return UST_EINVAL;
+    }
+    z = thesis_min_z ? lo.z : hi.z;
+    for (i = 0; i < m->vertex_count; i++) {
+        pos[i] = usti_v3(m->pos[i].x, m->pos[i].y, z);
+    }
+    return UST_OK;
+}
+
+ust_status ust_forming_blank_start_mesh(const ust_mesh *m, const ust_mesh_blank *b,
+                                        bool thesis_min_z, ust_vec3 *pos)
+{
+    ust_vec3 lo, hi;
+    if (m == NULL || m->pos == NULL || b == NULL || b->pos == NULL || pos == NULL ||
+        b->vertex_count != m->vertex_count || m->vertex_count < 1 ||
+        !ust_mesh_bbox(m, &lo, &hi)) {
+        return UST_EINVAL;
+    }
+    blank_on_plane(m->pos, b->pos, m->vertex_count, thesis_min_z ? lo.z : hi.z, pos);
     return UST_OK;
 }

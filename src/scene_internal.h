@@ -37,6 +37,80 @@ int32_t usti_canvas_notes(usti_canvas *c, const char *const *texts, int n, bool 
 ust_status usti_scene_view(const usti_canvas *c, ust_vec3 lo, ust_vec3 hi, ust_vec3 def_dir,
                            ust_real vx, ust_real vy, ust_real vw, ust_real vh, ust_view *v);
 
+/* The triangles a view draws: an m x n grid (tri NULL; ust_grid order) or a mesh (tri),
+ * with, for a mesh, the edges drawn as its "grid lines" (the boundary and where the face
+ * id changes) and its boundary loops (the walls of the die set's tools). One code path
+ * per view: the grid views describe their grid with usti_surf_grid, the mesh views
+ * their mesh with usti_surf_mesh. */
+typedef struct usti_surf {
+    const ust_vec3 *pos;
+    const ust_vec3 *nrm;      /* per vertex, or NULL (estimated) */
+    size_t nv;
+    uint32_t m, n;            /* grid */
+    const uint32_t *tri;      /* mesh: 3 per triangle */
+    size_t nt;                /* triangles (grid: 2 (m-1)(n-1)) */
+    const uint32_t *line;     /* mesh: vertex pairs of the edges drawn as lines */
+    size_t line_count;
+    uint32_t loop_count;      /* mesh: boundary loops */
+    const uint32_t *loop_start, *loop_vertex;
+} usti_surf;
+
+/* The grid surface of pos (m x n) with normals nrm (or NULL). */
+void usti_surf_grid(usti_surf *s, const ust_vec3 *pos, const ust_vec3 *nrm, uint32_t m,
+                    uint32_t n);
+
+/* The surface of mesh `msh`: its adjacency (ust_mesh_topology_build) gives the lines
+ * (boundary edges, and edges between triangles of different tface when tface is given)
+ * and the loops, all in `scratch` (not restored: the caller's mark frees them).
+ * UST_EINVAL for an invalid mesh, UST_ENOMEM. */
+ust_status usti_surf_mesh(usti_surf *s, const ust_mesh *msh, ust_arena *scratch);
+
+/* Bytes of scratch usti_surf_mesh takes (and keeps) for mesh `msh`. */
+size_t usti_surf_mesh_size(const ust_mesh *msh);
+
+/* The vertex indices of triangle t of s. */
+void usti_surf_tri(const usti_surf *s, size_t t, size_t v[3]);
+
+/* Per-vertex normals of s (grid: usti_grid_normals; mesh: the sum of the triangles'
+ * vector areas around each vertex) into nrm[0..nv-1]. */
+void usti_surf_normals(const usti_surf *s, ust_vec3 *nrm);
+
+/* UST_OK when mesh `msh` is one a view can draw (positions, triangles, ust_mesh_validate,
+ * a finite point); else the error with diag naming the view. */
+ust_status usti_mesh_check(const ust_mesh *msh, const char *view, ust_diag *diag);
+
+/* usti_part_view_dir of a grid or mesh. */
+void usti_surf_view_dir(const usti_surf *s, ust_vec3 punch, ust_vec3 *dir, ust_vec3 *up);
+
+/* usti_part_view of a grid or mesh. */
+ust_status usti_surf_view(const usti_canvas *c, const usti_surf *s, ust_real vx, ust_real vy,
+                          ust_real vw, ust_real vh, ust_view *v);
+
+/* usti_draw_surface of a grid or mesh (normals estimated when s->nrm is NULL). */
+ust_status usti_draw_surf(usti_canvas *c, const ust_view *v, const usti_surf *s, ust_rgb colour,
+                          const ust_scalar_field *f, ust_real lo, ust_real hi, uint8_t alpha,
+                          ust_arena *scratch);
+
+/* Bytes of scratch usti_draw_surf needs for s (s->tri given, or a grid). */
+size_t usti_surf_draw_scratch_size(const usti_surf *s, bool sort);
+
+/* A blank a plane view draws: the plane positions of a surface's vertices (its triangles
+ * from a usti_surf), the bounding box, and the loops drawn over it: a grid blank's trim
+ * line (outline[]) or a mesh blank's outline and holes (loop_start and loop_vertex into
+ * pos). */
+typedef struct usti_plane_blank {
+    const ust_vec2 *pos;
+    ust_vec2 lo, hi;
+    const ust_vec2 *outline;
+    size_t outline_count;
+    uint32_t loop_count;
+    const uint32_t *loop_start, *loop_vertex;
+} usti_plane_blank;
+
+/* The plane blank of mesh blank b; false when b is empty or not of mesh m (its vertex
+ * and triangle counts). */
+bool usti_mesh_plane_blank(const ust_mesh_blank *b, const ust_mesh *m, usti_plane_blank *pb);
+
 /* The automatic view of the part (ust_scene_part): from the punch side (the unit
  * direction `punch`, or estimated from the sheet when zero), tilted 30 degrees about the
  * part's long axis across it (see ust_scene_part for the rule); *dir from the part

@@ -108,6 +108,43 @@ size_t ust_scene_blank_scratch_size(uint32_t m, uint32_t n, const ust_scene_opts
     return ust_arena_cost((size_t)m * n * sizeof(ust_vec2));
 }
 
+/* Fills mesh surface sf at plane points p through mapping mp (flipped triangles in
+ * `flip` when mark) and draws its lines (face boundaries and the boundary). */
+static void draw_plane_mesh(usti_canvas *c, const usti_map2 *mp, const usti_surf *sf,
+                            const ust_vec2 *p, ust_rgb fill, ust_rgb line, bool mark,
+                            ust_rgb flip)
+{
+    ust_raster_style s;
+    size_t t, e;
+    ust_real sign = UST_R(0.0);
+    ust_raster_style_overlay(&s);
+    s.flags = UST_RS_FLAT;
+    for (t = 0; mark && t < sf->nt; t++) {
+        const uint32_t *q = sf->tri + 3u * t;
+        ust_vec2 pa = p[q[0]], pb = p[q[1]], pc = p[q[2]];
+        sign += (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
+    }
+    sign = sign < 0 ? UST_R(-1.0) : UST_R(1.0);
+    for (t = 0; t < sf->nt; t++) {
+        const uint32_t *q = sf->tri + 3u * t;
+        ust_vec2 pa = p[q[0]], pb = p[q[1]], pc = p[q[2]];
+        ust_rvertex v[3];
+        ust_real o1 = sign * ((pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x));
+        v[0] = ust_rvertex_make(usti_map2_x(mp, pa.x), usti_map2_y(mp, pa.y), 0,
+                                mark && !(o1 > 0) ? flip : fill);
+        v[1] = ust_rvertex_make(usti_map2_x(mp, pb.x), usti_map2_y(mp, pb.y), 0, fill);
+        v[2] = ust_rvertex_make(usti_map2_x(mp, pc.x), usti_map2_y(mp, pc.y), 0, fill);
+        ust_raster_tri(&c->r, v, &s);
+    }
+    s.flags = 0;
+    for (e = 0; e < sf->line_count; e++) {
+        ust_vec2 a = p[sf->line[2u * e]], b = p[sf->line[2u * e + 1u]];
+        ust_rvertex va = ust_rvertex_make(usti_map2_x(mp, a.x), usti_map2_y(mp, a.y), 0, line);
+        ust_rvertex vb = ust_rvertex_make(usti_map2_x(mp, b.x), usti_map2_y(mp, b.y), 0, line);
+        ust_raster_line(&c->r, &va, &vb, &s);
+    }
+}
+
 /* Fills and outlines the grid `p` (m x n plane points) through mapping mp. */
 static void draw_plane_grid(usti_canvas *c, const usti_map2 *mp, const ust_vec2 *p, uint32_t m,
                             uint32_t n, ust_rgb fill, ust_rgb line, uint32_t step,
@@ -189,6 +226,54 @@ static size_t plane_loop(uint32_t m, uint32_t n, size_t k)
     return b - k;
 }
 
+/* The plane surface of sf at points p: draw_plane_grid (step) or draw_plane_mesh. */
+static void draw_plane(usti_canvas *c, const usti_map2 *mp, const usti_surf *sf,
+                       const ust_vec2 *p, ust_rgb fill, ust_rgb line, uint32_t step, bool mark,
+                       ust_rgb flip)
+{
+    if (sf->tri == NULL) {
+        draw_plane_grid(c, mp, p, sf->m, sf->n, fill, line, step, mark, flip);
+    } else {
+        draw_plane_mesh(c, mp, sf, p, fill, line, mark, flip);
+    }
+}
+
+/* Draws the boundary of surface sf at plane points p (the grid's boundary loop, every
+ * boundary loop of a mesh) in colour col, width width px. */
+static void draw_boundary(usti_canvas *c, const usti_map2 *mp, const usti_surf *sf,
+                          const ust_vec2 *p, ust_rgb col, ust_real width)
+{
+    ust_raster_style s;
+    uint32_t l, nloops = sf->tri == NULL ? 1u : sf->loop_count;
+    ust_raster_style_overlay(&s);
+    s.width = width;
+    for (l = 0; l < nloops; l++) {
+        size_t nl, q;
+        if (sf->tri == NULL) {
+            nl = 2u * ((size_t)sf->m - 1u) + 2u * ((size_t)sf->n - 1u);
+        } else {
+            nl = (size_t)sf->loop_start[l + 1u] - sf->loop_start[l];
+        }
+        for (q = 0; q < nl; q++) {
+            size_t ia, ib;
+            ust_vec2 p0, p1;
+            ust_rvertex va, vb;
+            if (sf->tri == NULL) {
+                ia = plane_loop(sf->m, sf->n, q);
+                ib = plane_loop(sf->m, sf->n, (q + 1) % nl);
+            } else {
+                ia = sf->loop_vertex[sf->loop_start[l] + q];
+                ib = sf->loop_vertex[sf->loop_start[l] + (q + 1) % nl];
+            }
+            p0 = p[ia];
+            p1 = p[ib];
+            va = ust_rvertex_make(usti_map2_x(mp, p0.x), usti_map2_y(mp, p0.y), 0, col);
+            vb = ust_rvertex_make(usti_map2_x(mp, p1.x), usti_map2_y(mp, p1.y), 0, col);
+            ust_raster_line(&c->r, &va, &vb, &s);
+        }
+    }
+}
+
 static void append(char *buf, size_t cap, size_t *k, const char *s)
 {
     while (*s != '\0' && *k + 1 < cap) {
@@ -204,67 +289,38 @@ static void append_fixed(char *buf, size_t cap, size_t *k, ust_real v, int dec)
     append(buf, cap, k, num);
 }
 
-ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 direction,
-                           bool over, const ust_scene_opts *o, ust_image *img, ust_arena *out,
-                           ust_arena *scratch, ust_diag *diag)
+/* The blank view of surface sf (its triangles) at the plane points pb, with the part's
+ * footprint from part_pos (sf->nv points, or NULL), the notes text and text2, and the
+ * numbered start points (grid blanks). */
+static ust_status blank_draw(const usti_surf *sf, const usti_plane_blank *pb,
+                             const ust_vec3 *part_pos, ust_vec3 direction, bool over,
+                             const char *text, const char *text2, const size_t *starts,
+                             size_t start_count, const ust_scene_opts *o, ust_image *img,
+                             ust_arena *out, ust_arena *scratch, ust_diag *diag)
 {
     ust_arena_mark mo = ust_arena_save(out), ms = ust_arena_save(scratch);
     usti_canvas c;
     usti_map2 mp, mf;
     ust_vec2 *foot = NULL, lo, hi;
     ust_status st;
-    size_t nv, i;
+    size_t nv = sf->nv, i;
     int32_t top, ph, pw;
-    uint32_t step;
-    char text[160], text2[160];
+    uint32_t step, l;
     const char *notes[2];
     int32_t fh;
-    size_t k;
     ust_rgb fill = {250, 236, 196}, line = {120, 130, 170}, flip = {220, 40, 40};
     ust_rgb foot_fill = {214, 218, 226}, foot_line = {160, 165, 178}, start_c = {190, 20, 20};
     bool beside;
-    if (b == NULL || b->pos == NULL || b->m < 2 || b->n < 2) {
-        return ust_diag_set(diag, UST_EINVAL, "blank view: the blank is empty");
-    }
-    if (part != NULL && (part->pos == NULL || part->m != b->m || part->n != b->n)) {
-        return ust_diag_set(diag, UST_EINVAL, "blank view: the part grid is not %u x %u like "
-                                              "the blank", (unsigned)b->m, (unsigned)b->n);
-    }
-    nv = (size_t)b->m * b->n;
     st = usti_canvas_begin(&c, o, false, out, scratch);
     if (st != UST_OK) {
         goto fail;
     }
     top = usti_canvas_title(&c, "developed blank");
-    k = 0;
-    text[0] = '\0';
-    append(text, sizeof text, &k, "blank ");
-    append_fixed(text, sizeof text, &k, b->bbox_max.x - b->bbox_min.x, 1);
-    append(text, sizeof text, &k, " x ");
-    append_fixed(text, sizeof text, &k, b->bbox_max.y - b->bbox_min.y, 1);
-    append(text, sizeof text, &k, " mm, area ");
-    append_fixed(text, sizeof text, &k, b->area_2d, 0);
-    append(text, sizeof text, &k, " mm2 (part ");
-    append_fixed(text, sizeof text, &k, b->area_3d, 0);
-    append(text, sizeof text, &k, ", ");
-    append_fixed(text, sizeof text, &k, b->area_diff_pct, 3);
-    append(text, sizeof text, &k, " %)");
-    k = 0;
-    text2[0] = '\0';
-    append(text2, sizeof text2, &k, "perimeter ");
-    append_fixed(text2, sizeof text2, &k, b->perimeter, 1);
-    append(text2, sizeof text2, &k, " mm, utilisation ");
-    append_fixed(text2, sizeof text2, &k, b->utilisation * 100, 1);
-    append(text2, sizeof text2, &k, " %");
-    if (b->flipped_triangles > 0) {
-        append(text2, sizeof text2, &k, ", flipped (red) ");
-        append_fixed(text2, sizeof text2, &k, (ust_real)b->flipped_triangles, 0);
-    }
     notes[0] = text;
     notes[1] = text2;
     fh = usti_canvas_notes(&c, notes, 2, false);
-    usti_bbox2(b->pos, nv, &lo, &hi);
-    if (part != NULL) {
+    usti_bbox2(pb->pos, nv, &lo, &hi);
+    if (part_pos != NULL) {
         ust_real cs, sn, len2 = usti_v3_dot(direction, direction);
         ust_vec2 tr;
         ust_vec3 d = len2 > UST_R(0.0) ? usti_v3_scale(direction, UST_R(1.0) / usti_sqrt(len2))
@@ -274,8 +330,8 @@ ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 di
             st = UST_ENOMEM;
             goto fail;
         }
-        usti_project_plane(part->pos, nv, d, foot);
-        usti_align2(foot, b->pos, nv, &cs, &sn, &tr);
+        usti_project_plane(part_pos, nv, d, foot);
+        usti_align2(foot, pb->pos, nv, &cs, &sn, &tr);
         for (i = 0; i < nv; i++) {
             ust_vec2 p = foot[i];
             foot[i].x = cs * p.x - sn * p.y + tr.x;
@@ -291,7 +347,7 @@ ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 di
     beside = foot != NULL && !over;
     ph = (int32_t)c.o.h - top - fh - 10 * c.sc;
     pw = (int32_t)c.o.w - 16 * c.sc;
-    step = usti_grid_step(&c.o, b->m, b->n);
+    step = sf->tri == NULL ? usti_grid_step(&c.o, sf->m, sf->n) : 1u;
     if (beside) {
         /* Same scale in both panels: fit the larger extent of the two. */
         ust_vec2 flo, fhi;
@@ -307,55 +363,63 @@ ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 di
                       (ust_real)(ph - 12 * c.sc));
         (void)ust_raster_text(&c.r, 8 * c.sc, top, "part footprint", c.o.foreground, c.sc);
         (void)ust_raster_text(&c.r, pw / 2 + 16 * c.sc, top, "blank", c.o.foreground, c.sc);
-        draw_plane_grid(&c, &mf, foot, b->m, b->n, foot_fill, foot_line, step, false, flip);
+        draw_plane(&c, &mf, sf, foot, foot_fill, foot_line, step, false, flip);
     } else {
         usti_map2_fit(&mp, lo.x, lo.y, hi.x, hi.y, (ust_real)(8 * c.sc), (ust_real)top,
                       (ust_real)pw, (ust_real)ph);
         if (foot != NULL) {
-            draw_plane_grid(&c, &mp, foot, b->m, b->n, foot_fill, foot_line, b->m + b->n, false,
-                            flip);
+            if (sf->tri == NULL) {
+                draw_plane_grid(&c, &mp, foot, sf->m, sf->n, foot_fill, foot_line,
+                                sf->m + sf->n, false, flip);
+            } else {
+                usti_surf bare = *sf; /* the footprint filled, without its face lines */
+                bare.line_count = 0;
+                draw_plane_mesh(&c, &mp, &bare, foot, foot_fill, foot_line, false, flip);
+            }
         }
     }
-    draw_plane_grid(&c, &mp, b->pos, b->m, b->n, fill, line, step, true, flip);
+    draw_plane(&c, &mp, sf, pb->pos, fill, line, step, true, flip);
     if (foot != NULL && !beside) {
         /* The footprint's boundary over the blank, so both outlines show. */
-        ust_raster_style s;
-        size_t nl = 2u * ((size_t)b->m - 1u) + 2u * ((size_t)b->n - 1u), q;
         ust_rgb fb = {110, 115, 130};
-        ust_raster_style_overlay(&s);
-        s.width = (ust_real)c.sc + UST_R(0.5);
-        for (q = 0; q < nl; q++) {
-            ust_vec2 p0 = foot[plane_loop(b->m, b->n, q)],
-                     p1 = foot[plane_loop(b->m, b->n, (q + 1) % nl)];
-            ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p0.x), usti_map2_y(&mp, p0.y), 0, fb);
-            ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, p1.x), usti_map2_y(&mp, p1.y), 0, fb);
-            ust_raster_line(&c.r, &va, &vb, &s);
-        }
+        draw_boundary(&c, &mp, sf, foot, fb, (ust_real)c.sc + UST_R(0.5));
     }
     {
-        /* The trim line, thick. */
+        /* The trim line (outline and holes), thick. */
         ust_raster_style s;
         ust_raster_style_overlay(&s);
         s.width = UST_R(2.0) * (ust_real)c.sc;
-        for (i = 0; i < b->outline_count; i++) {
-            ust_vec2 p = b->outline[i], q = b->outline[(i + 1) % b->outline_count];
+        for (i = 0; i < pb->outline_count; i++) {
+            ust_vec2 p = pb->outline[i], q = pb->outline[(i + 1) % pb->outline_count];
             ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0,
                                      c.o.foreground);
             ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0,
                                      c.o.foreground);
             ust_raster_line(&c.r, &va, &vb, &s);
         }
+        for (l = 0; l < pb->loop_count; l++) {
+            size_t k0 = pb->loop_start[l], k1 = pb->loop_start[l + 1u], k;
+            for (k = k0; k < k1; k++) {
+                ust_vec2 p = pb->pos[pb->loop_vertex[k]];
+                ust_vec2 q = pb->pos[pb->loop_vertex[k + 1u < k1 ? k + 1u : k0]];
+                ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y),
+                                                  0, c.o.foreground);
+                ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y),
+                                                  0, c.o.foreground);
+                ust_raster_line(&c.r, &va, &vb, &s);
+            }
+        }
         /* The start points, numbered. */
         s.width = UST_R(6.0) * (ust_real)c.sc;
-        for (i = 0; i < b->start_count; i++) {
-            size_t at = b->starts[i];
+        for (i = 0; i < start_count; i++) {
+            size_t at = starts[i];
             char lab[16];
             size_t kk = 0;
             ust_rvertex pv;
             if (at >= nv) {
                 continue;
             }
-            pv = ust_rvertex_make(usti_map2_x(&mp, b->pos[at].x), usti_map2_y(&mp, b->pos[at].y), 0,
+            pv = ust_rvertex_make(usti_map2_x(&mp, pb->pos[at].x), usti_map2_y(&mp, pb->pos[at].y), 0,
                          start_c);
             ust_raster_point(&c.r, &pv, &s);
             lab[0] = '\0';
@@ -374,6 +438,126 @@ fail:
     ust_arena_restore(scratch, ms);
     ust_arena_restore(out, mo);
     return ust_diag_set(diag, st, "blank view: %s", ust_status_str(st));
+}
+
+/* "blank W x H mm, area A mm2 (part A3, D %)" into text (160 bytes). */
+static void blank_size_text(char *text, size_t cap, ust_vec2 lo, ust_vec2 hi, ust_real a2,
+                            ust_real a3, ust_real pct)
+{
+    size_t k = 0;
+    text[0] = '\0';
+    append(text, cap, &k, "blank ");
+    append_fixed(text, cap, &k, hi.x - lo.x, 1);
+    append(text, cap, &k, " x ");
+    append_fixed(text, cap, &k, hi.y - lo.y, 1);
+    append(text, cap, &k, " mm, area ");
+    append_fixed(text, cap, &k, a2, 0);
+    append(text, cap, &k, " mm2 (part ");
+    append_fixed(text, cap, &k, a3, 0);
+    append(text, cap, &k, ", ");
+    append_fixed(text, cap, &k, pct, 3);
+    append(text, cap, &k, " %)");
+}
+
+ust_status ust_scene_blank(const ust_blank *b, const ust_grid *part, ust_vec3 direction,
+                           bool over, const ust_scene_opts *o, ust_image *img, ust_arena *out,
+                           ust_arena *scratch, ust_diag *diag)
+{
+    usti_surf sf;
+    usti_plane_blank pb;
+    char text[160], text2[160];
+    size_t k;
+    if (b == NULL || b->pos == NULL || b->m < 2 || b->n < 2) {
+        return ust_diag_set(diag, UST_EINVAL, "blank view: the blank is empty");
+    }
+    if (part != NULL && (part->pos == NULL || part->m != b->m || part->n != b->n)) {
+        return ust_diag_set(diag, UST_EINVAL, "blank view: the part grid is not %u x %u like "
+                                              "the blank", (unsigned)b->m, (unsigned)b->n);
+    }
+    blank_size_text(text, sizeof text, b->bbox_min, b->bbox_max, b->area_2d, b->area_3d,
+                    b->area_diff_pct);
+    k = 0;
+    text2[0] = '\0';
+    append(text2, sizeof text2, &k, "perimeter ");
+    append_fixed(text2, sizeof text2, &k, b->perimeter, 1);
+    append(text2, sizeof text2, &k, " mm, utilisation ");
+    append_fixed(text2, sizeof text2, &k, b->utilisation * 100, 1);
+    append(text2, sizeof text2, &k, " %");
+    if (b->flipped_triangles > 0) {
+        append(text2, sizeof text2, &k, ", flipped (red) ");
+        append_fixed(text2, sizeof text2, &k, (ust_real)b->flipped_triangles, 0);
+    }
+    usti_surf_grid(&sf, part != NULL ? part->pos : NULL, NULL, b->m, b->n);
+    memset(&pb, 0, sizeof pb);
+    pb.pos = b->pos;
+    pb.outline = b->outline;
+    pb.outline_count = b->outline_count;
+    return blank_draw(&sf, &pb, part != NULL ? part->pos : NULL, direction, over, text, text2,
+                      b->starts, b->start_count, o, img, out, scratch, diag);
+}
+
+size_t ust_scene_blank_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
+{
+    (void)o;
+    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+        return 0;
+    }
+    return usti_surf_mesh_size(m) + ust_arena_cost((size_t)m->vertex_count * sizeof(ust_vec2));
+}
+
+ust_status ust_scene_blank_mesh(const ust_mesh_blank *b, const ust_mesh *m, bool footprint,
+                                ust_vec3 direction, bool over, const ust_scene_opts *o,
+                                ust_image *img, ust_arena *out, ust_arena *scratch,
+                                ust_diag *diag)
+{
+    ust_arena_mark ms = ust_arena_save(scratch);
+    usti_surf sf;
+    usti_plane_blank pb;
+    char text[160], text2[160];
+    size_t k;
+    uint32_t l;
+    usti_ksum per = {0, 0};
+    ust_status st = usti_mesh_check(m, "blank view", diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    if (!usti_mesh_plane_blank(b, m, &pb)) {
+        return ust_diag_set(diag, UST_EINVAL, "blank view: the blank is empty or not of the "
+                                              "mesh (%u vertices, %u triangles)",
+                            (unsigned)m->vertex_count, (unsigned)m->triangle_count);
+    }
+    for (l = 0; l < b->loop_count; l++) {
+        size_t k0 = b->loop_start[l], k1 = b->loop_start[l + 1u], q;
+        for (q = k0; q < k1; q++) {
+            ust_vec2 p0 = b->pos[b->loop_vertex[q]];
+            ust_vec2 p1 = b->pos[b->loop_vertex[q + 1u < k1 ? q + 1u : k0]];
+            ust_real dx = p1.x - p0.x, dy = p1.y - p0.y;
+            usti_ksum_add(&per, usti_sqrt(dx * dx + dy * dy));
+        }
+    }
+    blank_size_text(text, sizeof text, b->bbox_min, b->bbox_max, b->area_2d, b->area_3d,
+                    b->area_diff_pct);
+    k = 0;
+    text2[0] = '\0';
+    append(text2, sizeof text2, &k, "perimeter ");
+    append_fixed(text2, sizeof text2, &k, per.s, 1);
+    append(text2, sizeof text2, &k, " mm, holes ");
+    append_fixed(text2, sizeof text2, &k, (ust_real)b->holes, 0);
+    append(text2, sizeof text2, &k, ", pieces ");
+    append_fixed(text2, sizeof text2, &k, (ust_real)b->components, 0);
+    if (b->flipped_triangles > 0) {
+        append(text2, sizeof text2, &k, ", flipped (red) ");
+        append_fixed(text2, sizeof text2, &k, (ust_real)b->flipped_triangles, 0);
+    }
+    st = usti_surf_mesh(&sf, m, scratch);
+    if (st == UST_OK) {
+        st = blank_draw(&sf, &pb, footprint ? m->pos : NULL, direction, over, text, text2, NULL,
+                        0, o, img, out, scratch, diag);
+    } else {
+        st = ust_diag_set(diag, st, "blank view: %s", ust_status_str(st));
+    }
+    ust_arena_restore(scratch, ms);
+    return st;
 }
 
 /* ---- Forming-limit diagram --------------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include "cli_blank.h"
 #include "cli_render.h"
 
 void cli_view_opts_default(cli_view_opts *v)
@@ -16,6 +17,8 @@ void cli_view_opts_default(cli_view_opts *v)
     v->zoom = 1.0;
     ust_dieset_dims_default(&v->dims);
     v->start = CLI_START_BLANK;
+    cli_partmesh_opts_init(&v->po);
+    v->po.auto_side = 1;
 }
 
 /* The die-set dimensions by name (the fields of ust_dieset_dims). */
@@ -84,7 +87,15 @@ int cli_view_parse(const char *cmd, int argc, char **argv, int *i, cli_view_opts
         return r;
     }
     if ((r = cli_opt_grid(argc, argv, i, "--grid", &v->m, &v->n)) != 0) {
+        v->grid_given = r > 0;
         return r;
+    }
+    if ((r = cli_partmesh_parse_opt(cmd, argc, argv, i, &v->po)) != 0) {
+        if (r != 1) {
+            return -1;
+        }
+        v->part_opt = 1;
+        return 1;
     }
     if ((r = cli_opt_long(argc, argv, i, "--surface", &v->de)) != 0) {
         if (r > 0 && v->de <= 0) {
@@ -223,7 +234,28 @@ static ust_vec3 vec3(const double v[3])
     return r;
 }
 
+/* cli_view_scene_opts with the part's box [lo, hi] (have_box 0: none). */
+static void scene_opts_box(cli_view_opts *v, int have_box, ust_vec3 lo, ust_vec3 hi,
+                           ust_scene_opts *o);
+
 void cli_view_scene_opts(cli_view_opts *v, const ust_grid *g, ust_scene_opts *o)
+{
+    ust_vec3 lo = {0, 0, 0}, hi = {0, 0, 0};
+    if (g != NULL) {
+        ust_grid_bbox(g, &lo, &hi);
+    }
+    scene_opts_box(v, g != NULL, lo, hi, o);
+}
+
+void cli_view_scene_opts_mesh(cli_view_opts *v, const ust_mesh *m, ust_scene_opts *o)
+{
+    ust_vec3 lo = {0, 0, 0}, hi = {0, 0, 0};
+    int have = m != NULL && ust_mesh_bbox(m, &lo, &hi);
+    scene_opts_box(v, have, lo, hi, o);
+}
+
+static void scene_opts_box(cli_view_opts *v, int have_box, ust_vec3 lo, ust_vec3 hi,
+                           ust_scene_opts *o)
 {
     ust_scene_opts_default(o, (uint32_t)v->w, (uint32_t)v->h);
     o->title = v->title;
@@ -247,14 +279,13 @@ void cli_view_scene_opts(cli_view_opts *v, const ust_grid *g, ust_scene_opts *o)
     o->grid_step = (uint32_t)v->grid_step;
     o->legend = !v->no_legend;
     o->transparent = v->transparent != 0;
-    if (v->have_eye && g != NULL) {
+    if (v->have_eye && have_box) {
         /* An explicit camera: near and far enclose a sphere around the part generous
          * enough for the die set (its holders, posts and opening stay within about the
          * part's diagonal plus 300 mm of it). */
-        ust_vec3 lo, hi, eye = vec3(v->eye), tgt = vec3(v->target), up;
+        ust_vec3 eye = vec3(v->eye), tgt = vec3(v->target), up;
         double c[3], f[3], len = 0, along = 0, r, dist, zn;
         int k;
-        ust_grid_bbox(g, &lo, &hi);
         c[0] = 0.5 * ((double)lo.x + (double)hi.x);
         c[1] = 0.5 * ((double)lo.y + (double)hi.y);
         c[2] = 0.5 * ((double)lo.z + (double)hi.z);
@@ -293,6 +324,69 @@ void cli_view_scene_opts(cli_view_opts *v, const ust_grid *g, ust_scene_opts *o)
         }
         o->camera = &v->camera;
     }
+}
+
+int cli_view_choose(cli_env *env, const char *cmd, const char *path, const cli_view_opts *v,
+                    int forming, int *whole)
+{
+    int kind = CLI_PARTMESH_OTHER;
+    const char *popt = v->po.faces != NULL  ? "--faces"
+                       : v->po.side != NULL ? "--side"
+                                            : "the part-mesh options";
+    *whole = 0;
+    if (v->de > 0) {
+        if (v->part_opt) {
+            return cli_usage_error(cmd, "%s takes the whole part; --surface picks one surface "
+                                   "on a grid", popt);
+        }
+        return 0;
+    }
+    kind = cli_partmesh_kind(env, path);
+    if (kind < 0) {
+        return CLI_FAIL;
+    }
+    *whole = kind == CLI_PARTMESH_FACES || kind == CLI_PARTMESH_MESH ||
+             (v->part_opt && kind == CLI_PARTMESH_SURFACE);
+    if (!*whole) {
+        return 0;
+    }
+    if (v->method != NULL && strcmp(v->method, "thesis") == 0) {
+        return cli_usage_error(cmd, "--method thesis develops one surface's grid, not a whole "
+                               "part: give --surface DE, or use the robust method");
+    }
+    if (v->no_transform) {
+        return cli_usage_error(cmd, "--no-transform applies to one surface on a grid "
+                               "(--surface DE), not to a whole part");
+    }
+    if (forming && v->start == CLI_START_THESIS) {
+        return cli_usage_error(cmd, "--start thesis is the hyperpatch of one surface's box "
+                               "(appendix B): give --surface DE, or start a whole part from "
+                               "its blank (the default) or flat");
+    }
+    return 0;
+}
+
+int cli_view_load_mesh(cli_env *env, const char *cmd, const char *path, cli_view_opts *v,
+                       cli_partmesh *pm)
+{
+    v->po.de = 0;
+    if (v->grid_given) {
+        v->po.m = v->m;
+        v->po.n = v->n;
+        v->po.have_grid = 1;
+    }
+    return cli_partmesh_load(env, cmd, path, &v->po, pm);
+}
+
+int cli_view_develop_mesh(cli_env *env, const char *path, const double *dir,
+                          const cli_partmesh *pm, cli_develop_mesh *dm)
+{
+    cli_develop_args da;
+    cli_develop_stats dst;
+    cli_develop_args_init(&da);
+    da.opts = cli_blank_opts(NULL, dir);
+    da.input = path;
+    return cli_develop_mesh_run(env, &da, pm, dm, &dst);
 }
 
 int cli_view_load(cli_env *env, const char *path, const cli_view_opts *v, cli_part *part,

@@ -6,6 +6,8 @@
 #define UST_CLI_RENDER_H
 
 #include "cli.h"
+#include "cli_develop.h"
+#include "cli_partmesh.h"
 #include "cli_scene.h"
 
 typedef struct cli_view_opts {
@@ -33,6 +35,9 @@ typedef struct cli_view_opts {
     int have_start;
     const char *method;      /* --method robust|thesis (blank development) */
     ust_camera camera;       /* built by cli_view_scene_opts from eye and target */
+    int grid_given;          /* --grid was on the command line */
+    cli_partmesh_opts po;    /* --faces, --side, --tolerance, ... (whole parts) */
+    int part_opt;            /* one of them was given */
 } cli_view_opts;
 
 /* Fills `v` with the defaults (the sizes above, developed-blank start). */
@@ -49,6 +54,28 @@ int cli_view_check(const char *cmd, const cli_view_opts *v);
 /* The scene options for grid `g` (its box places an explicit camera's near and far
  * planes). `v` keeps the camera that o->camera may point to. */
 void cli_view_scene_opts(cli_view_opts *v, const ust_grid *g, ust_scene_opts *o);
+
+/* cli_view_scene_opts for a whole part: the box of mesh m places an explicit camera. */
+void cli_view_scene_opts_mesh(cli_view_opts *v, const ust_mesh *m, ust_scene_opts *o);
+
+/* The path of command `cmd` for input `path`, as develop and strain choose it: *whole = 1
+ * for a whole part (an IGES file of several or trimmed faces, a STEP file, a mesh file,
+ * or any file with a part option such as --faces or --side), 0 for one surface on a grid
+ * (--surface DE, an IGES file of one untrimmed surface). Refuses, as usage errors, the
+ * part options with --surface and, on a whole part, --method thesis and --no-transform
+ * (and --start thesis when `forming`). Returns 0, CLI_USAGE or CLI_FAIL (printed). */
+int cli_view_choose(cli_env *env, const char *cmd, const char *path, const cli_view_opts *v,
+                    int forming, int *whole);
+
+/* Loads the whole part of `path` (cli_partmesh_load, a sheet solid on its mid skin unless
+ * --side; --grid for a single untrimmed surface when given). 0 or the loader's status. */
+int cli_view_load_mesh(cli_env *env, const char *cmd, const char *path, cli_view_opts *v,
+                       cli_partmesh *pm);
+
+/* The blank of whole part *pm (cli_develop_mesh_run, robust method, blank plane across
+ * `dir` or 0,0,1 when NULL) for input `path`. 0 or CLI_FAIL (printed). */
+int cli_view_develop_mesh(cli_env *env, const char *path, const double *dir,
+                          const cli_partmesh *pm, cli_develop_mesh *dm);
 
 /* Loads the part and tessellates it (normals too) on the grid of `v`. 0 or CLI_FAIL. */
 int cli_view_load(cli_env *env, const char *path, const cli_view_opts *v, cli_part *part,

@@ -121,7 +121,7 @@ ust_status cli_scene_field(const ust_strain_field *f, const ust_strain_verdict *
     if (which == CLI_FIELD_ZONE) {
         smooth = false;
     }
-    count = smooth ? (size_t)f->m * f->n : f->tri_count;
+    count = smooth ? (f->tri != NULL ? f->vertex_count : (size_t)f->m * f->n) : f->tri_count;
     val = UST_NEW(out, ust_real, count);
     if (val == NULL) {
         return UST_ENOMEM;
@@ -301,6 +301,41 @@ ust_status cli_forming_init(cli_forming *fm, const ust_grid *part, const ust_nur
     return UST_OK;
 }
 
+ust_status cli_forming_init_mesh(cli_forming *fm, const ust_mesh *part, cli_start start,
+                                 const ust_mesh_blank *b, ust_arena *out, ust_diag *diag)
+{
+    ust_arena_mark mo = ust_arena_save(out);
+    ust_status st;
+    cli_forming r;
+    if (start == CLI_START_THESIS) {
+        return ust_diag_set(diag, UST_EINVAL, "forming: the thesis start is the hyperpatch of "
+                                              "one surface's box; a whole part starts from "
+                                              "its blank or flat");
+    }
+    if (part == NULL || part->pos == NULL || part->vertex_count < 3 ||
+        (start == CLI_START_BLANK && b == NULL) || (unsigned)start >= CLI_START_COUNT) {
+        return ust_diag_set(diag, UST_EINVAL, "forming: missing part or blank");
+    }
+    memset(&r, 0, sizeof r);
+    r.mesh = part;
+    r.start = start;
+    r.pos = UST_NEW(out, ust_vec3, part->vertex_count);
+    if (r.pos == NULL) {
+        return ust_diag_set(diag, UST_ENOMEM, "forming: out of memory");
+    }
+    st = start == CLI_START_BLANK ? ust_forming_blank_start_mesh(part, b, false, r.pos)
+                                  : ust_forming_flat_start_mesh(part, false, r.pos);
+    if (st != UST_OK) {
+        ust_arena_restore(out, mo);
+        return ust_diag_set(diag, st, "forming: the blank (%u vertices) does not fit the mesh "
+                            "(%u vertices)",
+                            b != NULL ? (unsigned)b->vertex_count : 0u,
+                            (unsigned)part->vertex_count);
+    }
+    *fm = r;
+    return UST_OK;
+}
+
 ust_status cli_forming_prepare(cli_forming *fm, ust_real w, ust_arena *scratch,
                                ust_diag *diag)
 {
@@ -359,7 +394,11 @@ ust_status cli_forming_frame(cli_forming *fm, ust_real w, const ust_dieset_dims 
                              const ust_scene_opts *o, ust_image *img, ust_arena *out,
                              ust_arena *scratch, ust_diag *diag)
 {
-    ust_status st = cli_forming_prepare(fm, w, scratch, diag);
+    ust_status st;
+    if (fm->mesh != NULL) {
+        return ust_scene_forming_mesh(fm->mesh, fm->pos, w, d, o, img, out, scratch, diag);
+    }
+    st = cli_forming_prepare(fm, w, scratch, diag);
     if (st != UST_OK) {
         return st;
     }

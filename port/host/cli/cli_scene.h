@@ -47,7 +47,8 @@ ust_status cli_zone_compact(const ust_strain_verdict *v, size_t tri_count, cli_z
                             ust_arena *out);
 
 /* Fills *sf with field `which` of the strain field *f (verdict *v for the zones) for
- * ust_scene_strain: per triangle (the values the strain report's Table 2 is made of) or,
+ * ust_scene_strain (a grid's field) or ust_scene_strain_mesh (a mesh's,
+ * ust_strain_compute_mesh): per triangle (the values the strain report's Table 2 is made of) or,
  * with smooth, the per-vertex averages (not for zones). Triangles (vertices) without a
  * valid strain get NaN, which the view draws grey. The values and the zone map live in
  * `out`. Signed strains get a range symmetric about zero, so that zero is mid-ramp.
@@ -112,10 +113,11 @@ cli_start cli_start_find(const char *s);
  * rounding of that round trip is a few ulp of the coordinates, independent of w: the
  * division's error is multiplied back by (1 - w). */
 typedef struct cli_forming {
-    const ust_grid *part;
+    const ust_grid *part;  /* a grid part, or NULL for a mesh (below) */
+    const ust_mesh *mesh;  /* a whole part (cli_forming_init_mesh), or NULL */
     cli_start start;
     ust_grid sheet;        /* the start grid passed to ust_scene_forming */
-    ust_vec3 *pos;         /* its positions, m n, in `out` */
+    ust_vec3 *pos;         /* its positions, m n (a mesh: vertex_count), in `out` */
     ust_hyperpatch hp;     /* thesis: the forming hyperpatch */
 } cli_forming;
 
@@ -127,13 +129,24 @@ ust_status cli_forming_init(cli_forming *fm, const ust_grid *part, const ust_nur
                             cli_start start, const ust_blank *b, ust_arena *out,
                             ust_diag *diag);
 
+/* Prepares the sequence of a whole part: mesh `part` (its vertices) with start blank (the
+ * developed blank `b` of the mesh, ust_forming_blank_start_mesh) or flat (the vertices
+ * projected onto the top plane of the part's box); per vertex, the sheet moves on a
+ * straight line from its start to the part, as on a grid. The thesis start (a hyperpatch
+ * over one surface's box) has no meaning on a mesh: UST_EINVAL with a message saying so
+ * (the commands refuse it as a usage error before). Arrays in `out`. Returns UST_OK;
+ * UST_EINVAL (missing or mismatched input); UST_ENOMEM (out restored). */
+ust_status cli_forming_init_mesh(cli_forming *fm, const ust_mesh *part, cli_start start,
+                                 const ust_mesh_blank *b, ust_arena *out, ust_diag *diag);
+
 /* Sets fm->sheet for w in [0, 1], so that ust_scene_forming(part, &fm->sheet, w) draws
  * the start model's sheet at w (a no-op except for the thesis start). scratch is
  * restored. Returns UST_OK or the hyperpatch's or tessellation's error. */
 ust_status cli_forming_prepare(cli_forming *fm, ust_real w, ust_arena *scratch,
                                ust_diag *diag);
 
-/* One frame: cli_forming_prepare, then ust_scene_forming (image in `out`). */
+/* One frame: cli_forming_prepare, then ust_scene_forming (a mesh: ust_scene_forming_mesh)
+ * (image in `out`). */
 ust_status cli_forming_frame(cli_forming *fm, ust_real w, const ust_dieset_dims *d,
                              const ust_scene_opts *o, ust_image *img, ust_arena *out,
                              ust_arena *scratch, ust_diag *diag);

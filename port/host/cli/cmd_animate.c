@@ -81,6 +81,9 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
     cli_part part;
     ust_grid g;
     ust_blank b;
+    cli_partmesh pm;
+    cli_develop_mesh dm;
+    int whole = 0;
     ust_scene_opts so;
     cli_forming fm;
     ust_diag d;
@@ -172,18 +175,35 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
         snprintf(gpath, sizeof gpath, "%s/forming.gif", dir) >= (int)sizeof gpath) {
         return cli_usage_error("animate", "--out: the folder name is too long");
     }
-    if (cli_view_load(env, path, &vo, &part, &g) != 0) {
-        return CLI_FAIL;
-    }
-    if (vo.start == CLI_START_BLANK) {
-        ust_develop_opts dopt = cli_blank_opts(vo.method, NULL);
-        if (cli_blank_develop(env, path, &g, &dopt, &b) != 0) {
-            cli_error("(--start flat or --start thesis animate without the developed blank)");
-            return CLI_FAIL;
-        }
+    if ((rc = cli_view_choose(env, "animate", path, &vo, 1, &whole)) != 0) {
+        return rc;
     }
     ust_diag_clear(&d);
-    st = cli_forming_init(&fm, &g, &part.surface, vo.start, &b, &env->out, &d);
+    if (whole) {
+        /* A whole part: every vertex from its place on the start sheet to the part. */
+        if ((rc = cli_view_load_mesh(env, "animate", path, &vo, &pm)) != CLI_OK) {
+            return rc;
+        }
+        if (vo.start == CLI_START_BLANK &&
+            cli_view_develop_mesh(env, path, NULL, &pm, &dm) != 0) {
+            cli_error("(--start flat animates without the developed blank)");
+            return CLI_FAIL;
+        }
+        st = cli_forming_init_mesh(&fm, &pm.mesh, vo.start, &dm.b, &env->out, &d);
+    } else {
+        if (cli_view_load(env, path, &vo, &part, &g) != 0) {
+            return CLI_FAIL;
+        }
+        if (vo.start == CLI_START_BLANK) {
+            ust_develop_opts dopt = cli_blank_opts(vo.method, NULL);
+            if (cli_blank_develop(env, path, &g, &dopt, &b) != 0) {
+                cli_error("(--start flat or --start thesis animate without the developed "
+                          "blank)");
+                return CLI_FAIL;
+            }
+        }
+        st = cli_forming_init(&fm, &g, &part.surface, vo.start, &b, &env->out, &d);
+    }
     if (st != UST_OK) {
         return cli_view_fail(path, "forming", st, &d);
     }
@@ -195,7 +215,11 @@ int cli_cmd_animate(cli_env *env, int argc, char **argv)
         cli_outset_abort(&set);
         return CLI_FAIL;
     }
-    cli_view_scene_opts(&vo, &g, &so);
+    if (whole) {
+        cli_view_scene_opts_mesh(&vo, &pm.mesh, &so);
+    } else {
+        cli_view_scene_opts(&vo, &g, &so);
+    }
     fctx.env = env;
     fctx.set = &set;
     fctx.dir = dir;

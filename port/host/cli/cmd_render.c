@@ -414,6 +414,118 @@ static void part_view(const render_args *a, ust_scene_opts *so)
     }
 }
 
+/* Every view of a whole part: the mesh views of ust_scene.h. */
+static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
+{
+    cli_partmesh pm;
+    cli_develop_mesh dm;
+    ust_scene_opts so;
+    ust_image img;
+    ust_diag d;
+    ust_status st = UST_OK;
+    int rc;
+    if ((rc = cli_view_load_mesh(env, "render", a->path, &a->vo, &pm)) != CLI_OK) {
+        return rc;
+    }
+    cli_view_scene_opts_mesh(&a->vo, &pm.mesh, &so);
+    ust_diag_clear(&d);
+    if (a->v == V_PART || a->v == V_STRAIN) {
+        part_view(a, &so);
+    }
+    if (a->v == V_BLANK || a->v == V_STRAIN || a->v == V_FLD ||
+        (a->v == V_FORMING && a->vo.start == CLI_START_BLANK)) {
+        cli_progress(env, "%s: developing the blank of %u triangles", a->path,
+                     (unsigned)pm.mesh.triangle_count);
+        if (cli_view_develop_mesh(env, a->path, a->have_dir ? a->dir : NULL, &pm, &dm) != 0) {
+            return CLI_FAIL;
+        }
+    }
+    switch (a->v) {
+    case V_PART:
+        st = ust_scene_part_mesh(&pm.mesh, &so, &img, &env->out, &env->scratch, &d);
+        break;
+    case V_BLANK:
+        st = ust_scene_blank_mesh(&dm.b, &pm.mesh, a->footprint != 0, v3(a->dir),
+                                  a->footprint == 1, &so, &img, &env->out, &env->scratch, &d);
+        break;
+    case V_STRAIN:
+    case V_FLD: {
+        cli_strain_result res;
+        cli_zone_map zm;
+        ust_material mat;
+        if ((rc = cli_strain_material("render", &a->so, &mat)) != 0 ||
+            (rc = cli_strain_run_mesh(env, a->path, &pm, &dm.b, &mat, a->so.margin, &res)) != 0) {
+            return rc;
+        }
+        if (a->v == V_STRAIN) {
+            ust_scalar_field f;
+            st = cli_scene_field(&res.field, &res.verdict, a->field, a->smooth != 0, a->ramp, &f,
+                                 &zm, &env->out);
+            if (st == UST_OK) {
+                f.bands = (unsigned)a->bands;
+                if (a->have_range) {
+                    f.lo = (ust_real)a->range_lo;
+                    f.hi = (ust_real)a->range_hi;
+                }
+                st = ust_scene_strain_mesh(&pm.mesh, a->on_part != 0, a->on_blank ? &dm.b : NULL,
+                                           &f, &so, &img, &env->out, &env->scratch, &d);
+            }
+        } else {
+            ust_fld_data fd;
+            st = cli_scene_fld(&res.field, &res.verdict, &fd, &zm, &env->out);
+            if (st == UST_OK) {
+                st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
+            }
+        }
+        break;
+    }
+    case V_GAUSS: {
+        ust_vis_opts vo;
+        ust_vis_result vr;
+        ust_gmap gm;
+        ust_vec3 circle, best;
+        ust_vis_opts_default(&vo);
+        vo.direction = v3(a->dir);
+        st = ust_vis_gmap_mesh(&pm.mesh, a->inward ? UST_VIS_INWARD : UST_VIS_OUTWARD, &gm,
+                               &env->out, &d);
+        if (st == UST_OK) {
+            ust_diag_clear(&d);
+            st = ust_vis_analyse(&gm, &vo, &vr, &env->scratch, &d);
+        }
+        if (st == UST_OK) {
+            ust_scene_gauss_dirs(&vr, &circle, &best);
+            st = ust_scene_gauss(gm.n, gm.count, circle, v3(a->dir), best, &so, &img, &env->out,
+                                 &env->scratch, &d);
+        }
+        break;
+    }
+    case V_DIESET:
+        st = ust_scene_dieset_mesh(&pm.mesh, &a->vo.dims, &so, &img, &env->out, &env->scratch,
+                                   &d);
+        break;
+    case V_FORMING:
+    default: {
+        cli_forming fm;
+        st = cli_forming_init_mesh(&fm, &pm.mesh, a->vo.start, &dm.b, &env->out, &d);
+        if (st == UST_OK) {
+            st = cli_forming_frame(&fm, (ust_real)a->w, &a->vo.dims, &so, &img, &env->out,
+                                   &env->scratch, &d);
+        }
+        break;
+    }
+    }
+    if (st != UST_OK) {
+        return cli_view_fail(a->path, view_names[a->v], st, &d);
+    }
+    if ((rc = cli_image_write(env, &img, a->out)) != 0) {
+        return rc;
+    }
+    cli_progress(env, "render: %s view of %s (whole part, %u triangles), %ux%u, in %.0f ms -> %s",
+                 view_names[a->v], a->path, (unsigned)pm.mesh.triangle_count, (unsigned)img.w,
+                 (unsigned)img.h, cli_ms_since(t0), a->out);
+    return CLI_OK;
+}
+
 int cli_cmd_render(cli_env *env, int argc, char **argv)
 {
     render_args a;
@@ -450,6 +562,16 @@ int cli_cmd_render(cli_env *env, int argc, char **argv)
         cli_progress(env, "render: loops view of %s, %ux%u, in %.0f ms -> %s", a.path,
                      (unsigned)img.w, (unsigned)img.h, cli_ms_since(t0), a.out);
         return CLI_OK;
+    }
+    {
+        int whole = 0;
+        if ((rc = cli_view_choose(env, "render", a.path, &a.vo, a.v == V_FORMING, &whole)) !=
+            0) {
+            return rc;
+        }
+        if (whole) {
+            return render_mesh(env, &a, t0);
+        }
     }
     if (cli_view_load(env, a.path, &a.vo, &part, &g) != 0) {
         return CLI_FAIL;
