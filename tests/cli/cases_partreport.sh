@@ -19,7 +19,8 @@ part.face_table:arr pictures_not_drawn:arr'
     ust report "$FIX/dome_panel.igs" --out "$PR/dome" --size 64x64 --frames 0
     rc_is 0 && no_tmp "$PR/dome" && same_file "$T/out" "$PR/dome/report.txt"
     live && for _f in report.txt report.json report.html blank.dxf blank.svg blank.igs \
-        blank.csv strain.vtk strain_blank.vtk triangles.csv vertices.csv fld.png gauss.png; do
+        blank.csv strain.vtk strain_blank.vtk triangles.csv vertices.csv part.png blank.png \
+        strain_major.png strain_minor.png thinning.png zones.png fld.png gauss.png dieset.png; do
         [ -s "$PR/dome/$_f" ] || { no "no $_f in the report of a whole part"; break; }
     done
     begin "partreport: dome panel report.json: part faces, components, side, thickness, faces"
@@ -47,18 +48,16 @@ part.face_table:arr pictures_not_drawn:arr'
         "$PR/dome/report.txt" >"$T/long" || no "$(cat "$T/long")"
     live && grep -q -- '-0\.0*[^0-9]' "$PR/dome/report.txt" &&
         no "negative zero: $(grep -- '-0\.0*[^0-9]' "$PR/dome/report.txt" | head -n 1)"
-    begin "partreport: the pictures not drawn are named with the reason, in every file"
-    if grep -q '"pictures_not_drawn": \[\]' "$PR/dome/report.json"; then
-        # Every picture drawn: report.json lists them all.
-        for _p in part.png blank.png zones.png dieset.png; do
-            grep -q "\"$_p\"" "$PR/dome/report.json" || { no "$_p neither drawn nor named"; break; }
-        done
-    else
-        grep -q '^  not drawn   ' "$PR/dome/report.txt" &&
-            grep -q 'Not drawn: ' "$PR/dome/report.html" || no "the undrawn pictures are not named"
-        live && grep -q 'forming.gif' "$PR/dome/report.txt" &&
-            no "--frames 0 asks for no GIF: it is not 'not drawn'"
-    fi
+    begin "partreport: the pictures of the mesh; the strip picture is named as not drawn, why"
+    json_ok "$PR/dome/report.json" pictures#9 pictures_not_drawn#1 \
+        pictures_not_drawn.0.file='"strip.png"' pictures_not_drawn.0.why:str
+    live && { grep -q '^  not drawn   strip.png' "$PR/dome/report.txt" &&
+        grep -q 'Not drawn: strip.png' "$PR/dome/report.html" &&
+        grep -q '<img src="zones.png"' "$PR/dome/report.html" ||
+        no "the pictures drawn and not drawn are not both named"; }
+    begin "partreport: the forming sequence of a whole part is a GIF"
+    ust report "$FIX/dome_panel.igs" --out "$PR/gif" --size 128x96 --frames 3 --quiet
+    rc_is 0 && [ "$(head -c 6 "$PR/gif/forming.gif")" = GIF89a ] || no "no forming.gif"
     begin "partreport: dome panel report.html: the faces table, only files beside it"
     grep -q '<h2>Faces</h2>' "$PR/dome/report.html" &&
         grep -q '<td>DE 27</td>' "$PR/dome/report.html" || no "report.html has no faces table"

@@ -43,8 +43,8 @@ static void usage(FILE *f)
           "                 verdict, warnings, pictures\n"
           "  report.html    the summary and every picture; opens in any browser, offline\n"
           "  part.png blank.png strain_major.png strain_minor.png thinning.png zones.png\n"
-          "  fld.png gauss.png dieset.png forming.gif   the pictures (of a whole part:\n"
-          "                 those drawn, the others named with the reason)\n"
+          "  fld.png gauss.png dieset.png strip.png forming.gif   the pictures (one not\n"
+          "                 drawn is named, with the reason, in every report file)\n"
           "  blank.dxf blank.svg blank.igs              the blank outline (trim line); of a\n"
           "                 whole part also the holes (DXF layers OUTLINE and HOLES) and\n"
           "                 blank.csv, the loops' points\n"
@@ -393,6 +393,16 @@ static void view_opts(const report *r, cli_view_opts *vo, long w, long h)
     vo->n = (long)r->grid.n;
 }
 
+/* The scene options of view opts vo for the report's part: its grid, or its mesh. */
+static void scene_opts(const report *r, cli_view_opts *vo, ust_scene_opts *so)
+{
+    if (r->whole) {
+        cli_view_scene_opts_mesh(vo, &r->pm.mesh, so);
+    } else {
+        cli_view_scene_opts(vo, &r->grid, so);
+    }
+}
+
 static int view_fail(report *r, const char *what, ust_status st, const ust_diag *d)
 {
     return cli_view_fail(r->o.path, what, st, d);
@@ -421,14 +431,17 @@ static int strain_picture(cli_env *env, report *r, cli_field which, const char *
     ust_status st;
     ust_arena_mark mo = ust_arena_save(&env->out);
     view_opts(r, &vo, r->o.width, r->o.height);
-    cli_view_scene_opts(&vo, &r->grid, &so);
+    scene_opts(r, &vo, &so);
     if (r->o.dir_given) {
         so.punch = r->o.da.opts.direction; /* as `render --view strain --direction` */
     }
     ust_diag_clear(&d);
     st = cli_scene_field(&r->strain.field, &r->strain.verdict, which, false, UST_RAMP_SPECTRUM,
                          &sf, &zm, &env->out);
-    if (st == UST_OK) {
+    if (st == UST_OK && r->whole) {
+        st = ust_scene_strain_mesh(&r->pm.mesh, true, &r->dm.b, &sf, &so, &img, &env->out,
+                                   &env->scratch, &d);
+    } else if (st == UST_OK) {
         st = ust_scene_strain(&r->grid, &r->blank, &sf, &so, &img, &env->out, &env->scratch,
                               &d);
     }
@@ -488,29 +501,40 @@ static int pictures(cli_env *env, report *r)
     int rc;
 
     view_opts(r, &vo, r->o.width, r->o.height);
-    cli_view_scene_opts(&vo, &r->grid, &so);
+    scene_opts(r, &vo, &so);
     if (r->o.dir_given) {
         so.punch = r->o.da.opts.direction; /* the part seen from the side the punch meets */
     }
     ust_diag_clear(&d);
-    st = ust_scene_part(&r->grid, &so, &img, &env->out, &env->scratch, &d);
+    st = r->whole ? ust_scene_part_mesh(&r->pm.mesh, &so, &img, &env->out, &env->scratch, &d)
+                  : ust_scene_part(&r->grid, &so, &img, &env->out, &env->scratch, &d);
     rc = picture_done(env, r, mo, st, &img, &d, "part", "part.png",
-                      "The part: shaded surface with its parameter grid, box size");
+                      r->whole ? "The part: its shaded mesh, box size"
+                               : "The part: shaded surface with its parameter grid, box size");
     if (rc != 0) {
         return rc;
     }
 
     ust_diag_clear(&d);
-    st = ust_scene_blank(&r->blank, &r->grid, r->o.da.opts.direction, true, &so, &img, &env->out,
-                         &env->scratch, &d);
+    st = r->whole ? ust_scene_blank_mesh(&r->dm.b, &r->pm.mesh, true, r->o.da.opts.direction,
+                                         true, &so, &img, &env->out, &env->scratch, &d)
+                  : ust_scene_blank(&r->blank, &r->grid, r->o.da.opts.direction, true, &so, &img,
+                                    &env->out, &env->scratch, &d);
     rc = picture_done(env, r, mo, st, &img, &d, "blank", "blank.png",
-                      "The developed blank over the part's footprint: mapped grid, trim "
-                      "line, start points, size");
+                      r->whole ? "The developed blank over the part's footprint: its "
+                                 "triangles, outline and holes, size"
+                               : "The developed blank over the part's footprint: mapped grid, "
+                                 "trim line, start points, size");
     if (rc != 0) {
         return rc;
     }
 
-    if (r->dstats.have_nest) {
+    if (r->dstats.have_nest && r->whole) {
+        /* The strip picture fills a grid blank's cells: a mesh's has no variant yet. */
+        r->undrawn[r->undrawn_count++] = "strip.png";
+        r->undrawn_why = "the strip layout picture draws a grid blank's cells and has no "
+                         "mesh variant yet; the strip's figures are in the Blank section";
+    } else if (r->dstats.have_nest) {
         ust_diag_clear(&d);
         st = ust_scene_strip(&r->blank, &r->dstats.nest.best, 3, &so, &img, &env->out,
                              &env->scratch, &d);
@@ -538,9 +562,12 @@ static int pictures(cli_env *env, report *r)
     }
 
     vo.transparent = 1;
-    cli_view_scene_opts(&vo, &r->grid, &so);
+    scene_opts(r, &vo, &so);
     ust_diag_clear(&d);
-    st = ust_scene_dieset(&r->grid, &vo.dims, &so, &img, &env->out, &env->scratch, &d);
+    st = r->whole ? ust_scene_dieset_mesh(&r->pm.mesh, &vo.dims, &so, &img, &env->out,
+                                          &env->scratch, &d)
+                  : ust_scene_dieset(&r->grid, &vo.dims, &so, &img, &env->out, &env->scratch,
+                                     &d);
     return picture_done(env, r, mo, st, &img, &d, "dieset", "dieset.png",
                         "The press-forming die set sized from the part");
 }
@@ -564,10 +591,12 @@ static int forming_gif(cli_env *env, report *r)
         return CLI_FAIL;
     }
     view_opts(r, &vo, r->o.width / 2, r->o.height / 2);
-    cli_view_scene_opts(&vo, &r->grid, &so);
+    scene_opts(r, &vo, &so);
     ust_diag_clear(&d);
-    st = cli_forming_init(&fm, &r->grid, &r->part.surface, CLI_START_BLANK, &r->blank, &env->out,
-                          &d);
+    st = r->whole ? cli_forming_init_mesh(&fm, &r->pm.mesh, CLI_START_BLANK, &r->dm.b,
+                                          &env->out, &d)
+                  : cli_forming_init(&fm, &r->grid, &r->part.surface, CLI_START_BLANK,
+                                     &r->blank, &env->out, &d);
     if (st != UST_OK) {
         ust_arena_restore(&env->out, mo);
         return view_fail(r, "forming", st, &d);
@@ -2126,40 +2155,6 @@ static int stage_files(cli_env *env, report *r)
 
 /* ---- The command ------------------------------------------------------------------ */
 
-/* The pictures of a whole part. The FLD and the Gaussian map take the strain field and
- * the normals alone; the views of the part's surface (part, blank, strains, zones, die
- * set, forming) are drawn on a grid by this build, so on a mesh they are listed as not
- * drawn, with the reason, in every report file. */
-static int pictures_whole(cli_env *env, report *r)
-{
-    static const char *const views[] = {"part.png",    "blank.png",      "strain_major.png",
-                                        "strain_minor.png", "thinning.png", "zones.png",
-                                        "dieset.png",  "forming.gif"};
-    cli_view_opts vo;
-    ust_scene_opts so;
-    size_t k;
-    cli_view_opts_default(&vo);
-    vo.w = r->o.width;
-    vo.h = r->o.height;
-    cli_view_scene_opts(&vo, NULL, &so);
-    if (r->o.dir_given) {
-        so.punch = r->o.da.opts.direction;
-    }
-    if (pictures_fld_gauss(env, r, &so) != 0) {
-        return CLI_FAIL;
-    }
-    for (k = 0; k < sizeof views / sizeof views[0] && r->undrawn_count < MAX_PICTURES; k++) {
-        if (strcmp(views[k], "forming.gif") == 0 && r->o.frames == 0) {
-            continue;
-        }
-        r->undrawn[r->undrawn_count++] = views[k];
-    }
-    r->undrawn_why = "the views of a part's surface are drawn from a grid in this build; a "
-                     "whole part's mesh gets them with the mesh scenes (--surface DE draws "
-                     "one surface's)";
-    return 0;
-}
-
 /* The stages of a whole part: its mesh (cli_partmesh_load), the fold-free blank, the
  * strains, the visibility of the mesh, the verdict, the pictures and the files. */
 static int run_whole(cli_env *env, report *r)
@@ -2234,7 +2229,7 @@ static int run_whole(cli_env *env, report *r)
         return stage_fail(r->o.path, "visibility");
     }
     cli_progress(env, "report: pictures into %s", r->o.outdir);
-    if (pictures_whole(env, r) != 0) {
+    if (pictures(env, r) != 0 || (r->o.frames > 0 && forming_gif(env, r) != 0)) {
         return stage_fail(r->o.path, "pictures");
     }
     cli_progress(env, "report: files");
