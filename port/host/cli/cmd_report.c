@@ -1100,10 +1100,10 @@ static double holes_length(const ust_mesh_blank *b)
 static const char *source_words(const cli_partmesh *p)
 {
     if (strcmp(p->source, "iges-faces") == 0) {
-        return "IGES faces";
+        return "an IGES file";
     }
     if (strcmp(p->source, "step-faces") == 0) {
-        return "STEP faces";
+        return "a STEP file";
     }
     if (strcmp(p->source, "iges-surface") == 0) {
         return "one IGES surface on its grid";
@@ -1208,7 +1208,7 @@ static void text_whole(const report *r, cli_file *f)
     cli_file_printf(f, "Part (the whole part)\n  file        %s\n", r->o.path);
     cli_file_printf(f, "  input       %s", source_words(p));
     if (p->faces > 0) {
-        cli_file_printf(f, ", %u face%s stitched", p->faces, p->faces == 1 ? "" : "s");
+        cli_file_printf(f, ": %u face%s stitched", p->faces, p->faces == 1 ? "" : "s");
     }
     cli_file_printf(f, "; %lu component%s\n", (unsigned long)p->components,
                     p->components == 1 ? "" : "s");
