@@ -691,18 +691,6 @@ static const char *verdict_words(const report *r)
     return "no split predicted";
 }
 
-static void extreme_row(cli_file *f, const char *name, const ust_strain_extreme *mx,
-                        const ust_strain_extreme *mn, double scale, int prec)
-{
-    if (mx->tri == SIZE_MAX) {
-        cli_file_printf(f, "    %-18s %9s\n", name, "-");
-        return;
-    }
-    cli_file_printf(f, "    %-18s %9.*f  (%.3f, %.3f)  %9.*f  (%.3f, %.3f)\n", name, prec,
-                    nz(scale * (double)mx->value, prec), (double)mx->u, (double)mx->v, prec,
-                    nz(scale * (double)mn->value, prec), (double)mn->u, (double)mn->v);
-}
-
 static void text_surfaces(const report *r, cli_file *f)
 {
     const ust_iges *doc = (const ust_iges *)r->part.doc;
@@ -868,6 +856,26 @@ static void text_verdict(const report *r, cli_file *f)
     }
 }
 
+/* The area conservation table of the Blank section (thesis Table 1): the grid's size or
+ * the mesh's triangles, the areas, their difference, the time, the per-triangle error. */
+static void text_table1(const report *r, cli_file *f, double a3, double a2, double diff_pct,
+                        double p99, double emax)
+{
+    char g[24];
+    cli_file_printf(f, "  area conservation (thesis Table 1)\n");
+    cli_file_printf(f, "    %-11s %14s %14s %12s %9s\n", r->whole ? "mesh" : "grid",
+                    "3D area mm^2", "2D area mm^2", "difference", "time s");
+    if (r->whole) {
+        snprintf(g, sizeof g, "%lu tri", (unsigned long)r->dm.b.triangle_count);
+    } else {
+        snprintf(g, sizeof g, "%u x %u", (unsigned)r->grid.m, (unsigned)r->grid.n);
+    }
+    cli_file_printf(f, "    %-11s %14.2f %14.2f %11.5f%% %9.3f\n", g, a3, a2, nz(diff_pct, 5),
+                    r->dstats.time_ms / 1000.0);
+    cli_file_printf(f, "    per triangle |A2/A3 - 1|: 99th percentile %.3f%%, largest %.3f%%\n\n",
+                    100.0 * p99, 100.0 * emax);
+}
+
 /* The smallest rectangle and the strip layout lines of the Blank section. */
 static void text_nest(const report *r, cli_file *f)
 {
@@ -888,11 +896,68 @@ static void text_nest(const report *r, cli_file *f)
     }
 }
 
+/* One row of Table 2: the maximum and the minimum with where they lie. */
+static void extreme_row(const report *r, cli_file *f, const char *name,
+                        const ust_strain_extreme *mx, const ust_strain_extreme *mn,
+                        double scale, int prec)
+{
+    char a[48], b[48];
+    if (mx->tri == SIZE_MAX) {
+        cli_file_printf(f, "    %-18s %9s\n", name, "-");
+        return;
+    }
+    if (!r->whole) {
+        cli_file_printf(f, "    %-18s %9.*f  (%.3f, %.3f)  %9.*f  (%.3f, %.3f)\n", name, prec,
+                        nz(scale * (double)mx->value, prec), (double)mx->u, (double)mx->v, prec,
+                        nz(scale * (double)mn->value, prec), (double)mn->u, (double)mn->v);
+        return;
+    }
+    cli_file_printf(f, "    %-18s %9.*f  %-14s  %9.*f  %s\n", name, prec,
+                    nz(scale * (double)mx->value, prec), extreme_where(r, mx, a, sizeof a), prec,
+                    nz(scale * (double)mn->value, prec), extreme_where(r, mn, b, sizeof b));
+}
+
+/* The Strains section up to the verdict (Table 2 with where each extreme lies: (u, v)
+ * on a grid, the face on a whole part). */
+static void text_strains(const report *r, cli_file *f)
+{
+    const ust_strain_stats *s = &r->strain.field.stats;
+    const ust_strain_verdict *v = &r->strain.verdict;
+    cli_file_printf(f, "Strains (true strains; %s, t0 %.2f mm, n %.3f; FLD0 %.1f%%, margin "
+                       "%.0f%%)\n",
+                    r->material.name, (double)r->material.thickness_mm, (double)r->material.n,
+                    100.0 * (double)v->flc.fld0, 100.0 * r->o.strain.margin);
+    if (r->t0_from_part) {
+        cli_file_printf(f, "  t0          the sheet solid's thickness (--thickness sets "
+                           "another)\n");
+    }
+    cli_file_printf(f, "  strain extremes (thesis Table 2)\n");
+    cli_file_printf(f, "    %-18s %9s  %-14s  %9s  %s\n", "", "maximum", r->whole ? "on" : "at (u, v)",
+                    "minimum", r->whole ? "on" : "at (u, v)");
+    extreme_row(r, f, "major", &s->major_max, &s->major_min, 1.0, 4);
+    extreme_row(r, f, "minor", &s->minor_max, &s->minor_min, 1.0, 4);
+    extreme_row(r, f, "average (e1+e2)/2", &s->average_max, &s->average_min, 1.0, 4);
+    extreme_row(r, f, "equivalent", &s->equivalent_max, &s->equivalent_min, 1.0, 4);
+    extreme_row(r, f, "thinning %", &s->thinning_max, &s->thinning_min, 100.0, 2);
+    if (s->thinning_max.tri != SIZE_MAX) {
+        double t0 = (double)r->material.thickness_mm;
+        cli_file_printf(f, "  thickness   %.3f to %.3f mm (t0 %.2f mm); mean equivalent strain "
+                           "%.4f\n",
+                        t0 * (1.0 - (double)s->thinning_max.value),
+                        t0 * (1.0 - (double)s->thinning_min.value), t0,
+                        (double)s->equivalent_mean);
+    }
+    cli_file_printf(f, "  zones       ");
+    zones_list(f, v, 14, "of the part area");
+    cli_file_printf(f, "  verdict     %s: %s (worst triangle at %.0f%% of the limit)\n",
+                    cli_strain_verdict_word(&r->strain), verdict_words(r),
+                    100.0 * (double)v->worst_ratio);
+}
+
 /* Part, Blank and Strains of one surface on its grid. */
 static void text_grid(const report *r, cli_file *f)
 {
     const ust_blank *b = &r->blank;
-    const ust_strain_stats *s = &r->strain.field.stats;
     const ust_strain_verdict *v = &r->strain.verdict;
     double bw = (double)(b->bbox_max.x - b->bbox_min.x);
     double bh = (double)(b->bbox_max.y - b->bbox_min.y);
@@ -939,44 +1004,10 @@ static void text_grid(const report *r, cli_file *f)
                     r->dstats.have_nest ? "smallest" : "bounding");
     cli_file_printf(f, "  start       %zu start point%s; %zu flipped triangles\n", b->start_count,
                     b->start_count == 1 ? "" : "s", b->flipped_triangles);
-    cli_file_printf(f, "  area conservation (thesis Table 1)\n");
-    cli_file_printf(f, "    %-11s %14s %14s %12s %9s\n", "grid", "3D area mm^2", "2D area mm^2",
-                    "difference", "time s");
-    {
-        char g[24];
-        snprintf(g, sizeof g, "%u x %u", (unsigned)r->grid.m, (unsigned)r->grid.n);
-        cli_file_printf(f, "    %-11s %14.2f %14.2f %11.5f%% %9.3f\n", g, (double)b->area_3d,
-                        (double)b->area_2d, nz((double)b->area_diff_pct, 5),
-                        r->dstats.time_ms / 1000.0);
-    }
-    cli_file_printf(f, "    per triangle |A2/A3 - 1|: 99th percentile %.3f%%, largest %.3f%%\n\n",
-                    100.0 * (double)b->tri_err_p99, 100.0 * (double)b->tri_err_max);
+    text_table1(r, f, (double)b->area_3d, (double)b->area_2d, (double)b->area_diff_pct,
+                (double)b->tri_err_p99, (double)b->tri_err_max);
 
-    cli_file_printf(f, "Strains (true strains; %s, t0 %.2f mm, n %.3f; FLD0 %.1f%%, margin "
-                       "%.0f%%)\n",
-                    r->material.name, (double)r->material.thickness_mm, (double)r->material.n,
-                    100.0 * (double)v->flc.fld0, 100.0 * r->o.strain.margin);
-    cli_file_printf(f, "  strain extremes (thesis Table 2)\n");
-    cli_file_printf(f, "    %-18s %9s  %-14s  %9s  %s\n", "", "maximum", "at (u, v)",
-                    "minimum", "at (u, v)");
-    extreme_row(f, "major", &s->major_max, &s->major_min, 1.0, 4);
-    extreme_row(f, "minor", &s->minor_max, &s->minor_min, 1.0, 4);
-    extreme_row(f, "average (e1+e2)/2", &s->average_max, &s->average_min, 1.0, 4);
-    extreme_row(f, "equivalent", &s->equivalent_max, &s->equivalent_min, 1.0, 4);
-    extreme_row(f, "thinning %", &s->thinning_max, &s->thinning_min, 100.0, 2);
-    if (s->thinning_max.tri != SIZE_MAX) {
-        double t0 = (double)r->material.thickness_mm;
-        cli_file_printf(f, "  thickness   %.3f to %.3f mm (t0 %.2f mm); mean equivalent strain "
-                           "%.4f\n",
-                        t0 * (1.0 - (double)s->thinning_max.value),
-                        t0 * (1.0 - (double)s->thinning_min.value), t0,
-                        (double)s->equivalent_mean);
-    }
-    cli_file_printf(f, "  zones       ");
-    zones_list(f, v, 14, "of the part area");
-    cli_file_printf(f, "  verdict     %s: %s (worst triangle at %.0f%% of the limit)\n",
-                    cli_strain_verdict_word(&r->strain), verdict_words(r),
-                    100.0 * (double)v->worst_ratio);
+    text_strains(r, f);
     cli_file_printf(f, "  worst       triangle %zu at u %.3f v %.3f: major %.4f, minor %.4f\n\n",
                     v->worst_tri, (double)v->worst_u, (double)v->worst_v,
                     nz((double)v->worst_major, 4), nz((double)v->worst_minor, 4));
@@ -1124,20 +1155,6 @@ static double face_area(const report *r, unsigned k)
 
 #define REPORT_FACE_ROWS 40 /* faces listed in report.txt (report.json lists all) */
 
-static void extreme_row_whole(const report *r, cli_file *f, const char *name,
-                              const ust_strain_extreme *mx, const ust_strain_extreme *mn,
-                              double scale, int prec)
-{
-    char a[48], b[48];
-    if (mx->tri == SIZE_MAX) {
-        cli_file_printf(f, "    %-18s %9s\n", name, "-");
-        return;
-    }
-    cli_file_printf(f, "    %-18s %9.*f  %-14s  %9.*f  %s\n", name, prec,
-                    nz(scale * (double)mx->value, prec), extreme_where(r, mx, a, sizeof a), prec,
-                    nz(scale * (double)mn->value, prec), extreme_where(r, mn, b, sizeof b));
-}
-
 /* The per-face table: DE (or #id), kind, area, triangles, the largest equivalent strain
  * and the zone of its triangle, the face's worst share of the forming limit. */
 static void text_faces(const report *r, cli_file *f)
@@ -1201,7 +1218,6 @@ static void text_whole(const report *r, cli_file *f)
 {
     const cli_partmesh *p = &r->pm;
     const ust_mesh_blank *b = &r->dm.b;
-    const ust_strain_stats *s = &r->strain.field.stats;
     const ust_strain_verdict *v = &r->strain.verdict;
     double holes = holes_length(b);
     char fn[48];
@@ -1279,47 +1295,10 @@ static void text_whole(const report *r, cli_file *f)
                     r->dstats.have_nest ? "smallest" : "bounding");
     cli_file_printf(f, "  folding     %zu flipped triangles (the method never folds)\n",
                     b->flipped_triangles);
-    cli_file_printf(f, "  area conservation (thesis Table 1)\n");
-    cli_file_printf(f, "    %-11s %14s %14s %12s %9s\n", "mesh", "3D area mm^2", "2D area mm^2",
-                    "difference", "time s");
-    {
-        char g[24];
-        snprintf(g, sizeof g, "%lu tri", (unsigned long)b->triangle_count);
-        cli_file_printf(f, "    %-11s %14.2f %14.2f %11.5f%% %9.3f\n", g, (double)b->area_3d,
-                        (double)b->area_2d, nz((double)b->area_diff_pct, 5),
-                        r->dstats.time_ms / 1000.0);
-    }
-    cli_file_printf(f, "    per triangle |A2/A3 - 1|: 99th percentile %.3f%%, largest %.3f%%\n\n",
-                    100.0 * (double)b->tri_err_p99, 100.0 * (double)b->tri_err_max);
+    text_table1(r, f, (double)b->area_3d, (double)b->area_2d, (double)b->area_diff_pct,
+                (double)b->tri_err_p99, (double)b->tri_err_max);
 
-    cli_file_printf(f, "Strains (true strains; %s, t0 %.2f mm, n %.3f; FLD0 %.1f%%, margin "
-                       "%.0f%%)\n",
-                    r->material.name, (double)r->material.thickness_mm, (double)r->material.n,
-                    100.0 * (double)v->flc.fld0, 100.0 * r->o.strain.margin);
-    if (r->t0_from_part) {
-        cli_file_printf(f, "  t0          the sheet solid's thickness (--thickness sets "
-                           "another)\n");
-    }
-    cli_file_printf(f, "  strain extremes (thesis Table 2)\n");
-    cli_file_printf(f, "    %-18s %9s  %-14s  %9s  %s\n", "", "maximum", "on", "minimum", "on");
-    extreme_row_whole(r, f, "major", &s->major_max, &s->major_min, 1.0, 4);
-    extreme_row_whole(r, f, "minor", &s->minor_max, &s->minor_min, 1.0, 4);
-    extreme_row_whole(r, f, "average (e1+e2)/2", &s->average_max, &s->average_min, 1.0, 4);
-    extreme_row_whole(r, f, "equivalent", &s->equivalent_max, &s->equivalent_min, 1.0, 4);
-    extreme_row_whole(r, f, "thinning %", &s->thinning_max, &s->thinning_min, 100.0, 2);
-    if (s->thinning_max.tri != SIZE_MAX) {
-        double t0 = (double)r->material.thickness_mm;
-        cli_file_printf(f, "  thickness   %.3f to %.3f mm (t0 %.2f mm); mean equivalent strain "
-                           "%.4f\n",
-                        t0 * (1.0 - (double)s->thinning_max.value),
-                        t0 * (1.0 - (double)s->thinning_min.value), t0,
-                        (double)s->equivalent_mean);
-    }
-    cli_file_printf(f, "  zones       ");
-    zones_list(f, v, 14, "of the part area");
-    cli_file_printf(f, "  verdict     %s: %s (worst triangle at %.0f%% of the limit)\n",
-                    cli_strain_verdict_word(&r->strain), verdict_words(r),
-                    100.0 * (double)v->worst_ratio);
+    text_strains(r, f);
     if (v->worst_tri != SIZE_MAX) {
         char at[64];
         if (face_name(r, tri_face(r, v->worst_tri), fn, sizeof fn)[0] != '-') {
@@ -1391,6 +1370,20 @@ static void json_info_members(cli_env *env, const report *r, cli_file *f)
     cli_file_abort(&tmp);
 }
 
+/* The part's bounding box and size: {"min": .., "max": ..},\n "size_mm": [..]. */
+static void json_box(const report *r, cli_file *f)
+{
+    ust_vec3 sz;
+    json_vec3(f, r->lo);
+    cli_file_printf(f, ", \"max\": ");
+    json_vec3(f, r->hi);
+    cli_file_printf(f, "},\n    \"size_mm\": ");
+    sz.x = r->hi.x - r->lo.x;
+    sz.y = r->hi.y - r->lo.y;
+    sz.z = r->hi.z - r->lo.z;
+    json_vec3(f, sz);
+}
+
 static void json_part(cli_env *env, const report *r, cli_file *f)
 {
     const ust_nurbs_surface *s = &r->part.surface;
@@ -1416,17 +1409,7 @@ static void json_part(cli_env *env, const report *r, cli_file *f)
     cli_file_printf(f, "],\n    \"grid\": [%u, %u],\n    \"grid_flags\": %u,\n"
                        "    \"bbox\": {\"min\": ",
                     (unsigned)r->grid.m, (unsigned)r->grid.n, (unsigned)r->grid.flags);
-    json_vec3(f, r->lo);
-    cli_file_printf(f, ", \"max\": ");
-    json_vec3(f, r->hi);
-    cli_file_printf(f, "},\n    \"size_mm\": ");
-    {
-        ust_vec3 sz;
-        sz.x = r->hi.x - r->lo.x;
-        sz.y = r->hi.y - r->lo.y;
-        sz.z = r->hi.z - r->lo.z;
-        json_vec3(f, sz);
-    }
+    json_box(r, f);
     cli_file_printf(f, ",\n    \"area_true\": ");
     cli_json_real(f, (double)r->true_area);
     cli_file_printf(f, ",\n    \"area_polyhedral\": ");
@@ -1463,17 +1446,7 @@ static void json_part_whole(const report *r, cli_file *f)
         cli_file_printf(f, "null");
     }
     cli_file_printf(f, ",\n    \"grid_flags\": null,\n    \"bbox\": {\"min\": ");
-    json_vec3(f, r->lo);
-    cli_file_printf(f, ", \"max\": ");
-    json_vec3(f, r->hi);
-    cli_file_printf(f, "},\n    \"size_mm\": ");
-    {
-        ust_vec3 sz;
-        sz.x = r->hi.x - r->lo.x;
-        sz.y = r->hi.y - r->lo.y;
-        sz.z = r->hi.z - r->lo.z;
-        json_vec3(f, sz);
-    }
+    json_box(r, f);
     cli_file_printf(f, ",\n    \"area_true\": ");
     if (r->true_area > 0) {
         cli_json_real(f, (double)r->true_area);
@@ -2155,6 +2128,33 @@ static int stage_files(cli_env *env, report *r)
 
 /* ---- The command ------------------------------------------------------------------ */
 
+/* The visibility options of the report. */
+static void vis_opts(const report *r, ust_vis_opts *vo)
+{
+    ust_vis_opts_default(vo);
+    vo->direction = r->o.da.opts.direction;
+    vo->min_draft_deg = (ust_real)r->o.min_draft;
+    vo->draft_tol_deg = (ust_real)r->o.draft_tol;
+}
+
+/* The stages after visibility, on a grid and on a whole part: the verdict, the pictures
+ * and the files. */
+static int run_rest(cli_env *env, report *r)
+{
+    if (find_warnings(r) != 0) {
+        return stage_fail(r->o.path, "visibility");
+    }
+    cli_progress(env, "report: pictures into %s", r->o.outdir);
+    if (pictures(env, r) != 0 || (r->o.frames > 0 && forming_gif(env, r) != 0)) {
+        return stage_fail(r->o.path, "pictures");
+    }
+    cli_progress(env, "report: files");
+    if (stage_files(env, r) != 0) {
+        return stage_fail(r->o.path, "files");
+    }
+    return CLI_OK;
+}
+
 /* The stages of a whole part: its mesh (cli_partmesh_load), the fold-free blank, the
  * strains, the visibility of the mesh, the verdict, the pictures and the files. */
 static int run_whole(cli_env *env, report *r)
@@ -2205,10 +2205,7 @@ static int run_whole(cli_env *env, report *r)
     cli_progress(env, "report: visibility");
     {
         ust_vis_opts vo;
-        ust_vis_opts_default(&vo);
-        vo.direction = r->o.da.opts.direction;
-        vo.min_draft_deg = (ust_real)r->o.min_draft;
-        vo.draft_tol_deg = (ust_real)r->o.draft_tol;
+        vis_opts(r, &vo);
         ust_diag_clear(&d);
         st = ust_vis_gmap_mesh(&r->pm.mesh, r->o.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD,
                                &r->gmap, &env->out, &d);
@@ -2225,18 +2222,7 @@ static int run_whole(cli_env *env, report *r)
             return stage_fail(r->o.path, "visibility");
         }
     }
-    if (find_warnings(r) != 0) {
-        return stage_fail(r->o.path, "visibility");
-    }
-    cli_progress(env, "report: pictures into %s", r->o.outdir);
-    if (pictures(env, r) != 0 || (r->o.frames > 0 && forming_gif(env, r) != 0)) {
-        return stage_fail(r->o.path, "pictures");
-    }
-    cli_progress(env, "report: files");
-    if (stage_files(env, r) != 0) {
-        return stage_fail(r->o.path, "files");
-    }
-    return CLI_OK;
+    return run_rest(env, r);
 }
 
 
@@ -2282,30 +2268,14 @@ static int run(cli_env *env, report *r)
     cli_progress(env, "report: visibility");
     {
         ust_vis_opts vo;
-        ust_vis_opts_default(&vo);
-        vo.direction = r->o.da.opts.direction;
-        vo.min_draft_deg = (ust_real)r->o.min_draft;
-        vo.draft_tol_deg = (ust_real)r->o.draft_tol;
+        vis_opts(r, &vo);
         if (cli_visibility_grid(env, r->o.path, &r->grid,
                                 r->o.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD, &vo, &r->gmap,
                                 &r->vis) != 0) {
             return stage_fail(r->o.path, "visibility");
         }
     }
-    if (find_warnings(r) != 0) {
-        return stage_fail(r->o.path, "visibility");
-    }
-
-    cli_progress(env, "report: pictures into %s", r->o.outdir);
-    if (pictures(env, r) != 0 || (r->o.frames > 0 && forming_gif(env, r) != 0)) {
-        return stage_fail(r->o.path, "pictures");
-    }
-
-    cli_progress(env, "report: files");
-    if (stage_files(env, r) != 0) {
-        return stage_fail(r->o.path, "files");
-    }
-    return CLI_OK;
+    return run_rest(env, r);
 }
 
 /* The path of the input, as `unstamp develop` chooses it: the whole part (an IGES file of
