@@ -1651,7 +1651,12 @@ static void html_faces(const report *r, cli_file *f)
     if (r->strain.face_stat == NULL || p->faces == 0) {
         return;
     }
-    cli_file_printf(f, "<h2>Faces</h2>\n<table class=\"key\">\n<tr><th>face</th><th>kind</th>"
+    /* Columns apart (the key table's cells have no side padding). */
+    cli_file_printf(f, "<h2>Faces</h2>\n<style>table.faces{border-collapse:collapse}"
+                       "table.faces th,table.faces td{padding:0.2em 1.2em 0.2em 0;"
+                       "text-align:left;vertical-align:top}table.faces td.n{text-align:right}"
+                       "</style>\n");
+    cli_file_printf(f, "<table class=\"faces\">\n<tr><th>face</th><th>kind</th>"
                        "<th>area mm^2</th><th>triangles</th><th>max equivalent strain</th>"
                        "<th>its zone</th><th>worst share of the forming limit</th>"
                        "<th>its zone</th></tr>\n");
@@ -1662,11 +1667,12 @@ static void html_faces(const report *r, cli_file *f)
         if (fs->triangles == 0) {
             continue;
         }
-        cli_file_printf(f, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%zu</td>",
+        cli_file_printf(f, "<tr><td>%s</td><td>%s</td><td class=\"n\">%.2f</td>"
+                           "<td class=\"n\">%zu</td>",
                         face_name(r, k, fn, sizeof fn), ust_face_kind_name(p->face[k].kind),
                         area, fs->triangles);
         if (fs->equivalent_max.tri != SIZE_MAX) {
-            cli_file_printf(f, "<td>%.4f</td><td>%s</td>",
+            cli_file_printf(f, "<td class=\"n\">%.4f</td><td>%s</td>",
                             nz((double)fs->equivalent_max.value, 4),
                             zone_words((ust_zone)v->zone[fs->equivalent_max.tri]));
         } else {
@@ -1674,8 +1680,8 @@ static void html_faces(const report *r, cli_file *f)
         }
         if (fs->worst_tri != SIZE_MAX) {
             ust_zone z = (ust_zone)v->zone[fs->worst_tri];
-            cli_file_printf(f, "<td class=\"%s\">%.0f%%</td><td>%s</td></tr>\n",
-                            z == UST_ZONE_SPLIT ? "bad" : z == UST_ZONE_RISK ? "warn" : "",
+            cli_file_printf(f, "<td class=\"n %s\">%.0f%%</td><td>%s</td></tr>\n",
+                            z == UST_ZONE_SPLIT ? "bad" : z == UST_ZONE_RISK ? "warn" : "ok",
                             100.0 * (double)fs->worst_ratio, zone_words(z));
         } else {
             cli_file_printf(f, "<td>-</td><td>-</td></tr>\n");
