@@ -1,3 +1,4 @@
+# shellcheck disable=SC2086
 # CLI cases of `unstamp report` on whole parts (issue 15 items 2, 6, 7): an IGES part of
 # trimmed faces, a sheet solid, a STEP file and a mesh file give one blank (holes
 # included), one strain map, one verdict, a table of the faces, and every extreme named by
@@ -8,6 +9,9 @@
 if want partreport && have report; then
     PR=$T/partreport
     mkdir -p "$PR"
+    # The arena the whole parts need (the sanitizer run's default of 16 MiB is too small
+    # for the dome panel's mesh; the test's own --arena-bytes comes last and wins).
+    PR_ARENA="--arena-bytes 134217728"
     # The part keys of issue 15 and the keys every report.json has.
     PR_SPEC='unstamp:str part:obj blank:obj strain:obj visibility:obj punch_direction:vec3
 pictures:arr verdict.stampable:bool verdict.formability:str verdict.reliable:bool
@@ -16,7 +20,7 @@ part.side:null|str part.bbox.min:vec3 part.size_mm:vec3 part.area_polyhedral:num
 part.face_table:arr pictures_not_drawn:arr'
 
     begin "partreport: the dome panel (nine trimmed faces) is reported as one part"
-    ust report "$FIX/dome_panel.igs" --out "$PR/dome" --size 64x64 --frames 0
+    ust report $PR_ARENA "$FIX/dome_panel.igs" --out "$PR/dome" --size 64x64 --frames 0
     rc_is 0 && no_tmp "$PR/dome" && same_file "$T/out" "$PR/dome/report.txt"
     live && for _f in report.txt report.json report.html blank.dxf blank.svg blank.igs \
         blank.csv strain.vtk strain_blank.vtk triangles.csv vertices.csv part.png blank.png \
@@ -56,7 +60,7 @@ part.face_table:arr pictures_not_drawn:arr'
         grep -q '<img src="zones.png"' "$PR/dome/report.html" ||
         no "the pictures drawn and not drawn are not both named"; }
     begin "partreport: the forming sequence of a whole part is a GIF"
-    ust report "$FIX/dome_panel.igs" --out "$PR/gif" --size 128x96 --frames 3 --quiet
+    ust report $PR_ARENA "$FIX/dome_panel.igs" --out "$PR/gif" --size 128x96 --frames 3 --quiet
     rc_is 0 && [ "$(head -c 6 "$PR/gif/forming.gif")" = GIF89a ] || no "no forming.gif"
     begin "partreport: dome panel report.html: the faces table, only files beside it"
     grep -q '<h2>Faces</h2>' "$PR/dome/report.html" &&
@@ -84,7 +88,7 @@ part.face_table:arr pictures_not_drawn:arr'
     live && json_ok "$PR/dome/report.json" "part.triangles=$_nt" "part.vertices=$_nv"
 
     begin "partreport: a sheet solid: its mid skin, thickness and hole; t0 from the sheet"
-    ust report "$FIX/sheet_hole.igs" --out "$PR/sheet" --size 64x64 --frames 0 --quiet
+    ust report $PR_ARENA "$FIX/sheet_hole.igs" --out "$PR/sheet" --size 64x64 --frames 0 --quiet
     rc_is 0 && grep -q '^  sheet       a sheet solid 2.000 mm thick: its mid skin' \
         "$PR/sheet/report.txt" && grep -q 't0 2.00 mm' "$PR/sheet/report.txt" ||
         no "report.txt does not give the sheet's side and thickness"
@@ -96,12 +100,12 @@ part.face_table:arr pictures_not_drawn:arr'
         'part.thickness_mm<2.001' blank.holes=1 'strain.equivalent.max<0.001' \
         part.area_true:null verdict.formability='"ok"'
     begin "partreport: --side outer reports the outer skin"
-    ust report "$FIX/sheet_hole.igs" --side outer --out "$PR/sheet_o" --size 64x64 --frames 0 \
-        --quiet
+    ust report $PR_ARENA "$FIX/sheet_hole.igs" --side outer --out "$PR/sheet_o" --size 64x64 \
+        --frames 0 --quiet
     rc_is 0 && json_ok "$PR/sheet_o/report.json" part.side='"outer"' part.thickness_mm:num
 
     begin "partreport: a STEP part names its faces by #id"
-    ust report fixtures/step/bracket.stp --out "$PR/step" --size 64x64 --frames 0 --quiet
+    ust report $PR_ARENA fixtures/step/bracket.stp --out "$PR/step" --size 64x64 --frames 0 --quiet
     rc_is 0 && grep -Eq '^    #[0-9]+ +cylinder ' "$PR/step/report.txt" ||
         no "report.txt of a STEP part lacks its faces"
     live && json_ok "$PR/step/report.json" part.faces=3 part.source='"step-faces"' \
@@ -109,7 +113,7 @@ part.face_table:arr pictures_not_drawn:arr'
 
     begin "partreport: a mesh file from 'unstamp mesh --out' is one surface of triangles"
     ust mesh "$FIX/hood.igs" --grid 30x20 --out "$PR/hood.stl"
-    ust report "$PR/hood.stl" --out "$PR/stl" --size 64x64 --frames 0 --quiet
+    ust report $PR_ARENA "$PR/hood.stl" --out "$PR/stl" --size 64x64 --frames 0 --quiet
     rc_is 0 && grep -q '^  none: a mesh file' "$PR/stl/report.txt" &&
         grep -Eq '^    major +[0-9.]+  triangle [0-9]+ ' "$PR/stl/report.txt" ||
         no "report.txt of a mesh file does not name triangles"
@@ -117,7 +121,7 @@ part.face_table:arr pictures_not_drawn:arr'
         visibility.source='"mesh"' strain.worst.face:null
 
     begin "partreport: --surface DE of a part of faces is one surface on its grid"
-    ust report "$FIX/dome_panel.igs" --surface 27 --grid 12x12 --out "$PR/surf" --size 64x64 \
+    ust report $PR_ARENA "$FIX/dome_panel.igs" --surface 27 --grid 12x12 --out "$PR/surf" --size 64x64 \
         --frames 0 --quiet
     rc_is 0 && grep -q '^  surface     DE 27 (type 144): asked for with --surface 27' \
         "$PR/surf/report.txt" && grep -q '^  grid        12 x 12 vertices' "$PR/surf/report.txt" &&
@@ -125,26 +129,26 @@ part.face_table:arr pictures_not_drawn:arr'
     live && json_ok "$PR/surf/report.json" part.de=27 part.grid='[12, 12]' part.faces=1 \
         part.components=1 part.side:null part.thickness_mm:null part.count_u:int
     begin "partreport: a file of one untrimmed surface keeps the grid path (and its pictures)"
-    ust report "$FIX/hood.igs" --grid 10x10 --out "$PR/hood" --size 64x64 --frames 0 --quiet
+    ust report $PR_ARENA "$FIX/hood.igs" --grid 10x10 --out "$PR/hood" --size 64x64 --frames 0 --quiet
     rc_is 0 && [ -s "$PR/hood/part.png" ] && [ ! -e "$PR/hood/blank.csv" ] &&
         ! grep -q 'pictures_not_drawn' "$PR/hood/report.json" || no "the grid report changed"
 
     begin "partreport: a part that cannot develop (a closed box): exit 1, no folder"
-    ust report "$FIX/brep_box.igs" --out "$PR/box" --size 64x64 --frames 0
+    ust report $PR_ARENA "$FIX/brep_box.igs" --out "$PR/box" --size 64x64 --frames 0
     rc_is 1 && err_has "stage 'develop'" && err_has 'closed' && file_absent "$PR/box"
     begin "partreport: a part that cannot develop leaves an earlier report as it was"
     (cd "$PR/sheet" && cksum ./* >"$T/pr_old.sum")
-    ust report "$FIX/brep_box.igs" --out "$PR/sheet" --size 64x64 --frames 0
+    ust report $PR_ARENA "$FIX/brep_box.igs" --out "$PR/sheet" --size 64x64 --frames 0
     rc_is 1 && no_tmp "$PR/sheet" && (cd "$PR/sheet" && cksum ./* >"$T/pr_new.sum") &&
         cmp -s "$T/pr_old.sum" "$T/pr_new.sum" || no "the earlier report changed"
     begin "partreport: --faces naming no face is a usage error, before any folder"
-    ust report "$FIX/dome_panel.igs" --faces 99999 --out "$PR/nof" --frames 0
+    ust report $PR_ARENA "$FIX/dome_panel.igs" --faces 99999 --out "$PR/nof" --frames 0
     rc_is 2 && file_absent "$PR/nof"
     begin "partreport: --method thesis on a whole part is refused before any folder"
-    ust report "$FIX/dome_panel.igs" --method thesis --out "$PR/thesis"
+    ust report $PR_ARENA "$FIX/dome_panel.igs" --method thesis --out "$PR/thesis"
     usage_checks && file_absent "$PR/thesis"
     begin "partreport: --side with --surface is refused (the whole part or one surface)"
-    ust report "$FIX/sheet_hole.igs" --side mid --surface 19 --out "$PR/both"
+    ust report $PR_ARENA "$FIX/sheet_hole.igs" --side mid --surface 19 --out "$PR/both"
     usage_checks && file_absent "$PR/both"
     begin "partreport: --help lists the whole-part options"
     ust report --help
