@@ -68,7 +68,7 @@ part.face_table:arr pictures_not_drawn:arr'
     grep -o '\(src\|href\)="[^"]*"' "$PR/dome/report.html" | sed 's/^[a-z]*="//; s/"$//' >"$T/refs"
     while IFS= read -r _ref; do
         case $_ref in
-        *:* | /* | //*) no "report.html refers to $_ref" ;;
+        *:* | /*) no "report.html refers to $_ref" ;;
         *) [ -f "$PR/dome/$_ref" ] || no "report.html refers to $_ref, which is not there" ;;
         esac
     done <"$T/refs"
