@@ -170,3 +170,20 @@ void cli_assess_thinning_text(const ust_assessment *a, char *buf, size_t cap)
                  100.0 * (double)a->thinning_beyond_max, band);
     }
 }
+
+void cli_assess_warning_text_mesh(const ust_assessment *a, const ust_assess_warning *w,
+                                  char *buf, size_t cap)
+{
+    if (w->code == UST_AW_AREA_P99) {
+        snprintf(buf, cap, "the blank keeps each triangle's area only to %.1f%% (99th "
+                           "percentile): the strains are locally approximate; a finer mesh "
+                           "(--edge) reduces it",
+                 100.0 * (double)w->value[0]);
+    } else if (w->code == UST_AW_GRID_MISS) {
+        snprintf(buf, cap, "the mesh misses %.2f%% of the faces' area: use a smaller "
+                           "--tolerance",
+                 100.0 * (double)w->value[0]);
+    } else {
+        cli_assess_warning_text(a, w, buf, cap);
+    }
+}

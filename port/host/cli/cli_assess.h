@@ -20,6 +20,12 @@ void cli_assess_stamp_text(const ust_assessment *a, char *buf, size_t cap);
 void cli_assess_warning_text(const ust_assessment *a, const ust_assess_warning *w, char *buf,
                              size_t cap);
 
+/* cli_assess_warning_text for the mesh of a whole part: the advice that names the grid
+ * (the per-triangle area error, the area the tessellation misses) names the mesh's
+ * options (--edge, --tolerance) instead; every other warning as cli_assess_warning_text. */
+void cli_assess_warning_text_mesh(const ust_assessment *a, const ust_assess_warning *w,
+                                  char *buf, size_t cap);
+
 /* The noise band and thinning beyond it, after "thinning": "none beyond the noise band of
  * +-2.55% (the area-conserving blank predicts shear, not thinning)" or "at most 3.1%
  * beyond the noise band of +-0.2%". */

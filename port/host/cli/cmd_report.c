@@ -656,8 +656,8 @@ static int find_warnings(report *r)
         return CLI_FAIL;
     }
     for (k = 0; k < r->as.warning_count && r->warning_count < MAX_WARNINGS; k++) {
-        cli_assess_warning_text(&r->as, &r->as.warnings[k], r->warnings[r->warning_count],
-                                sizeof r->warnings[0]);
+        (r->whole ? cli_assess_warning_text_mesh : cli_assess_warning_text)(
+            &r->as, &r->as.warnings[k], r->warnings[r->warning_count], sizeof r->warnings[0]);
         r->warning_count++;
     }
     return 0;
