@@ -38,6 +38,8 @@ pic pan_strain fixtures/iges/pan.igs --view strain --field thinning --on blank -
 pic pan_zone fixtures/iges/pan.igs --view strain --field zone --on part $S
 pic pan_fld fixtures/iges/pan.igs --view fld $S
 pic pan_gauss fixtures/iges/pan.igs --view gauss $S
+pic dome_part fixtures/iges/dome_panel.igs --view part $S
+pic sheet_blank fixtures/iges/sheet_hole.igs --view blank $S
 
 echo "unstamp animate fixtures/iges/pan.igs --frames 24 --size 400x300 --transparent --gif-only --out DIR"
 "$U" --quiet animate fixtures/iges/pan.igs --frames 24 --size 400x300 --transparent --gif-only \

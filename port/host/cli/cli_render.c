@@ -402,9 +402,14 @@ void cli_view_help(FILE *f, int animate)
 {
     fprintf(f,
             "part:\n"
-            "  --surface DE        the surface entity (default: the largest usable 128, 143 or\n"
-            "                      144)\n"
-            "  --grid MxN          tessellation grid (default %dx%d)\n"
+            "  FILE is an IGES or STEP file or a mesh (STL, OBJ, PLY). The whole part is\n"
+            "  drawn as one mesh (every usable face stitched; a sheet solid's --side,\n"
+            "  default mid; holes stay holes; face boundaries drawn as its lines) for a\n"
+            "  mesh file, a STEP file, an IGES file with several surfaces or a trimmed\n"
+            "  one, or with a part option below; one surface on a uniform grid with\n"
+            "  --surface DE or for an IGES file of exactly one untrimmed surface.\n"
+            "  --surface DE        one surface entity on its grid\n"
+            "  --grid MxN          tessellation grid of one surface (default %dx%d)\n"
             "  --no-transform      ignore entity 124 transformations\n"
             "  --method M          blank development: robust (default) or thesis\n\n"
             "image:\n"
@@ -416,6 +421,8 @@ void cli_view_help(FILE *f, int animate)
     if (!animate) {
         fprintf(f, "  --no-legend         no colour legend on scalar views\n");
     }
+    fprintf(f, "\npart options (whole parts):\n");
+    cli_partmesh_help(f);
     fprintf(f,
             "\ncamera (3D views; the default looks from a view's own direction, framed to fit):\n"
             "  --camera-dir X,Y,Z  direction from the object towards the eye (0,0,1: from\n"

@@ -17,15 +17,17 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: unstamp animate FILE.igs --frames N --out DIR [--size WxH]\n"
+            "usage: unstamp animate FILE --frames N --out DIR [--size WxH]\n"
             "                       [--start blank|flat|thesis] [--gif-only | --frames-only] "
             "[options]\n\n"
             "Writes the forming sequence: the sheet between its start (w = 0) and the part\n"
             "(w = 1) as the hyperpatch's isoparametric surfaces, the punch descending with w,\n"
             "at w = (k / (N - 1))^2 for frame k (the quadratic schedule of thesis 7.5.3), as\n"
-            "DIR/frame_0000.png ... and the animated GIF DIR/forming.gif. DIR is created if\n"
-            "it does not exist. All files are written together at the end (as NAME.tmp,\n"
-            "then renamed): a run that fails or is interrupted leaves the folder as it was.\n\n"
+            "DIR/frame_0000.png ... and the animated GIF DIR/forming.gif. A whole part (see\n"
+            "part: below) moves vertex by vertex from its blank (or flat) to the part.\n"
+            "DIR is created if it does not exist. All files are written together at the\n"
+            "end (as NAME.tmp, then renamed): a run that fails or is interrupted leaves the\n"
+            "folder as it was.\n\n"
             "  --frames N          number of frames, 2 to 1000 (required)\n"
             "  --out DIR           the output folder (required)\n"
             "  --gif-only          only DIR/forming.gif\n"

@@ -90,13 +90,15 @@ static const struct {
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: unstamp render FILE.igs --view V --out F.png|F.ppm|F.gif|- [options]\n\n"
+            "usage: unstamp render FILE --view V --out F.png|F.ppm|F.gif|- [options]\n\n"
             "Draws one view of the part with unstamp's own rasteriser into an image (PNG,\n"
             "binary PPM or a one-frame GIF by the extension; '-' is PPM on standard output).\n\n"
             "views:\n"
-            "  part      the shaded surface with its parameter grid\n"
+            "  part      the shaded surface with its parameter grid (a whole part: its\n"
+            "            face boundaries, outline and holes)\n"
             "  blank     the developed blank: mapped grid, trim line, start points, over or\n"
-            "            beside the part's footprint (thesis figures 8 and 10)\n"
+            "            beside the part's footprint (thesis figures 8 and 10); a whole\n"
+            "            part's blank with its face boundaries, outline and holes\n"
             "  strain    a strain field or the formability zones on the part and/or the\n"
             "            blank, with its legend (figures 30 and 31)\n"
             "  fld       the forming-limit diagram: every triangle's (e2, e1), coloured by\n"
