@@ -353,6 +353,18 @@ ust_status usti_mesh_check(const ust_mesh *msh, const char *view, ust_diag *diag
     return st;
 }
 
+bool usti_surf_shape(usti_surf *s, const ust_mesh *msh)
+{
+    memset(s, 0, sizeof *s);
+    if (msh == NULL || msh->vertex_count < 3 || msh->triangle_count < 1) {
+        return false;
+    }
+    s->tri = msh->tri;
+    s->nv = msh->vertex_count;
+    s->nt = msh->triangle_count;
+    return true;
+}
+
 size_t usti_surf_mesh_size(const ust_mesh *msh)
 {
     size_t t = msh->triangle_count;
@@ -450,19 +462,27 @@ void usti_surf_normals(const usti_surf *s, ust_vec3 *nrm)
     }
 }
 
+void usti_surf_draw_mesh(const usti_surf *sf, const ust_vec3 *pos, const ust_vec3 *nrm,
+                         ust_draw_mesh *mesh)
+{
+    memset(mesh, 0, sizeof *mesh);
+    mesh->pos = pos;
+    mesh->nrm = nrm;
+    mesh->vertex_count = sf->nv;
+    if (sf->tri != NULL) {
+        mesh->tri = sf->tri;
+        mesh->tri_count = sf->nt;
+    } else {
+        mesh->grid_m = sf->m;
+        mesh->grid_n = sf->n;
+    }
+}
+
 size_t usti_surf_draw_scratch_size(const usti_surf *sf, bool sort)
 {
     ust_draw_mesh mesh;
     ust_mesh_style s;
-    memset(&mesh, 0, sizeof mesh);
-    mesh.vertex_count = sf->nv;
-    if (sf->tri != NULL) {
-        mesh.tri = sf->tri;
-        mesh.tri_count = sf->nt;
-    } else {
-        mesh.grid_m = sf->m;
-        mesh.grid_n = sf->n;
-    }
+    usti_surf_draw_mesh(sf, NULL, NULL, &mesh);
     ust_mesh_style_default(&s, NULL);
     s.sort = sort;
     return ust_arena_cost(sf->nv * sizeof(ust_vec3)) + ust_arena_cost(sf->nt * sizeof(ust_rgb)) +
@@ -505,17 +525,7 @@ ust_status usti_draw_surf(usti_canvas *c, const ust_view *v, const usti_surf *sf
         usti_surf_normals(sf, est);
         nrm = est;
     }
-    memset(&mesh, 0, sizeof mesh);
-    mesh.pos = sf->pos;
-    mesh.nrm = nrm;
-    mesh.vertex_count = nv;
-    if (sf->tri != NULL) {
-        mesh.tri = sf->tri;
-        mesh.tri_count = nt;
-    } else {
-        mesh.grid_m = sf->m;
-        mesh.grid_n = sf->n;
-    }
+    usti_surf_draw_mesh(sf, sf->pos, nrm, &mesh);
     mesh.colour = colour;
     ust_mesh_style_default(&s, &c->o.light);
     s.raster.alpha = alpha;
@@ -600,27 +610,30 @@ size_t ust_scene_part_scratch_size(uint32_t m, uint32_t n, const ust_scene_opts 
     return usti_canvas_scratch_size(o) + usti_surface_scratch_size(m, n, false);
 }
 
-static void box_text(char *buf, size_t cap, ust_vec3 lo, ust_vec3 hi, uint32_t m, uint32_t n)
+/* "box A x B x C mm" and `label` with the count n1 (and "x" n2 when n2 > 0): the grid's
+ * "grid M x N" or a mesh's "triangles T". */
+static void box_text(char *buf, size_t cap, ust_vec3 lo, ust_vec3 hi, const char *label,
+                     size_t n1, size_t n2)
 {
-    char a[32], b[32], d[32], e[16], f[16];
+    char a[32], b[32], d[32], e[24], f[24];
     size_t k = 0;
     const char *parts[11];
     size_t i;
-    (void)ust_format_fixed(e, sizeof e, (ust_real)m, 0);
-    (void)ust_format_fixed(f, sizeof f, (ust_real)n, 0);
+    (void)ust_format_fixed(e, sizeof e, (ust_real)n1, 0);
+    (void)ust_format_fixed(f, sizeof f, (ust_real)n2, 0);
     parts[0] = "box ";
     parts[1] = a;
     parts[2] = " x ";
     parts[3] = b;
     parts[4] = " x ";
     parts[5] = d;
-    parts[6] = " mm, grid ";
+    parts[6] = label;
     (void)ust_format_real(a, sizeof a, hi.x - lo.x, 4);
     (void)ust_format_real(b, sizeof b, hi.y - lo.y, 4);
     (void)ust_format_real(d, sizeof d, hi.z - lo.z, 4);
     parts[7] = e;
-    parts[8] = "x";
-    parts[9] = f;
+    parts[8] = n2 > 0 ? "x" : "";
+    parts[9] = n2 > 0 ? f : "";
     parts[10] = "";
     for (i = 0; i < 11 && k + 1 < cap; i++) {
         const char *s = parts[i];
@@ -635,33 +648,6 @@ ust_status ust_scene_part(const ust_grid *g, const ust_scene_opts *o, ust_image 
                           ust_arena *out, ust_arena *scratch, ust_diag *diag)
 {
     return usti_scene_part_dbg(g, o, NULL, img, out, scratch, diag);
-}
-
-/* "box A x B x C mm, T triangles" of a mesh. */
-static void mesh_box_text(char *buf, size_t cap, ust_vec3 lo, ust_vec3 hi, size_t nt)
-{
-    char a[32], b[32], d[32], e[24];
-    const char *parts[8];
-    size_t i, k = 0;
-    (void)ust_format_real(a, sizeof a, hi.x - lo.x, 4);
-    (void)ust_format_real(b, sizeof b, hi.y - lo.y, 4);
-    (void)ust_format_real(d, sizeof d, hi.z - lo.z, 4);
-    (void)ust_format_fixed(e, sizeof e, (ust_real)nt, 0);
-    parts[0] = "box ";
-    parts[1] = a;
-    parts[2] = " x ";
-    parts[3] = b;
-    parts[4] = " x ";
-    parts[5] = d;
-    parts[6] = " mm, triangles ";
-    parts[7] = e;
-    for (i = 0; i < 8 && k + 1 < cap; i++) {
-        const char *q = parts[i];
-        while (*q != '\0' && k + 1 < cap) {
-            buf[k++] = *q++;
-        }
-    }
-    buf[k] = '\0';
 }
 
 /* The part view of surface sf with the note `text`. */
@@ -723,7 +709,7 @@ ust_status usti_scene_part_dbg(const ust_grid *g, const ust_scene_opts *o, usti_
         return ust_diag_set(diag, UST_EINVAL, "part view: the grid needs at least 2 x 2 finite "
                                               "points");
     }
-    box_text(text, sizeof text, lo, hi, g->m, g->n);
+    box_text(text, sizeof text, lo, hi, " mm, grid ", g->m, g->n);
     usti_surf_grid(&sf, g->pos, g->nrm, g->m, g->n);
     return part_draw(&sf, text, o, dbg, img, out, scratch, diag);
 }
@@ -731,13 +717,9 @@ ust_status usti_scene_part_dbg(const ust_grid *g, const ust_scene_opts *o, usti_
 size_t ust_scene_part_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
 {
     usti_surf sf;
-    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+    if (!usti_surf_shape(&sf, m)) {
         return 0;
     }
-    memset(&sf, 0, sizeof sf);
-    sf.tri = m->tri;
-    sf.nv = m->vertex_count;
-    sf.nt = m->triangle_count;
     return usti_canvas_scratch_size(o) + usti_surf_mesh_size(m) +
            usti_surf_draw_scratch_size(&sf, false);
 }
@@ -761,7 +743,7 @@ ust_status ust_scene_part_mesh(const ust_mesh *m, const ust_scene_opts *o, ust_i
         return ust_diag_set(diag, st, "part view: %s", st == UST_ENOMEM ? "out of memory"
                                                                          : ust_status_str(st));
     }
-    mesh_box_text(text, sizeof text, lo, hi, m->triangle_count);
+    box_text(text, sizeof text, lo, hi, " mm, triangles ", m->triangle_count, 0);
     st = part_draw(&sf, text, o, NULL, img, out, scratch, diag);
     ust_arena_restore(scratch, ms);
     return st;
@@ -938,8 +920,7 @@ static void strain_blank(usti_canvas *c, const usti_surf *sf, const usti_plane_b
     usti_map2 mp;
     ust_raster_style s;
     ust_rgb lut[256], grey = {150, 150, 150};
-    size_t t, i;
-    uint32_t l;
+    size_t t;
     ust_real inv = UST_R(1.0) / (hi - lo);
     ust_vec2 bl = b->lo, bu = b->hi;
     usti_map2_fit(&mp, bl.x, bl.y, bu.x, bu.y, (ust_real)bx, (ust_real)by, (ust_real)bw,
@@ -977,13 +958,23 @@ static void strain_blank(usti_canvas *c, const usti_surf *sf, const usti_plane_b
         ust_raster_tri(&c->r, v, &s);
     }
     /* The trim line (outline and holes) over the colours. */
-    s.lut = NULL;
-    s.flags = 0;
-    s.width = (ust_real)c->sc + UST_R(0.5);
+    usti_draw_plane_loops(c, &mp, b, (ust_real)c->sc + UST_R(0.5));
+}
+
+void usti_draw_plane_loops(usti_canvas *c, const usti_map2 *mp, const usti_plane_blank *b,
+                           ust_real width)
+{
+    ust_raster_style s;
+    size_t i;
+    uint32_t l;
+    ust_raster_style_overlay(&s);
+    s.width = width;
     for (i = 0; i < b->outline_count; i++) {
         ust_vec2 p = b->outline[i], q = b->outline[(i + 1) % b->outline_count];
-        ust_rvertex a = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0, c->o.foreground);
-        ust_rvertex e = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0, c->o.foreground);
+        ust_rvertex a = ust_rvertex_make(usti_map2_x(mp, p.x), usti_map2_y(mp, p.y), 0,
+                                         c->o.foreground);
+        ust_rvertex e = ust_rvertex_make(usti_map2_x(mp, q.x), usti_map2_y(mp, q.y), 0,
+                                         c->o.foreground);
         ust_raster_line(&c->r, &a, &e, &s);
     }
     for (l = 0; l < b->loop_count; l++) {
@@ -991,9 +982,9 @@ static void strain_blank(usti_canvas *c, const usti_surf *sf, const usti_plane_b
         for (k = k0; k < k1; k++) {
             ust_vec2 p = b->pos[b->loop_vertex[k]];
             ust_vec2 q = b->pos[b->loop_vertex[k + 1u < k1 ? k + 1u : k0]];
-            ust_rvertex a = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0,
+            ust_rvertex a = ust_rvertex_make(usti_map2_x(mp, p.x), usti_map2_y(mp, p.y), 0,
                                              c->o.foreground);
-            ust_rvertex e = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0,
+            ust_rvertex e = ust_rvertex_make(usti_map2_x(mp, q.x), usti_map2_y(mp, q.y), 0,
                                              c->o.foreground);
             ust_raster_line(&c->r, &a, &e, &s);
         }
@@ -1104,13 +1095,9 @@ ust_status ust_scene_strain(const ust_grid *g, const ust_blank *b, const ust_sca
 size_t ust_scene_strain_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
 {
     usti_surf sf;
-    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+    if (!usti_surf_shape(&sf, m)) {
         return 0;
     }
-    memset(&sf, 0, sizeof sf);
-    sf.tri = m->tri;
-    sf.nv = m->vertex_count;
-    sf.nt = m->triangle_count;
     return usti_canvas_scratch_size(o) + usti_surf_mesh_size(m) +
            usti_surf_draw_scratch_size(&sf, false) + ust_arena_cost(sf.nt * sizeof(ust_rgb));
 }
@@ -1161,11 +1148,8 @@ ust_status ust_scene_strain_mesh(const ust_mesh *m, bool part, const ust_mesh_bl
             return ust_diag_set(diag, st, "strain view: %s", ust_status_str(st));
         }
     } else {
-        memset(&sf, 0, sizeof sf);
-        sf.pos = m->pos;
-        sf.nv = m->vertex_count;
-        sf.tri = m->tri;
-        sf.nt = m->triangle_count;
+        (void)usti_surf_shape(&sf, m);
+        sf.pos = m->pos; /* the blank panel alone: the triangles without lines */
     }
     st = strain_draw(&sf, part, b != NULL ? &pb : NULL, f, o, img, out, scratch, diag);
     ust_arena_restore(scratch, ms);

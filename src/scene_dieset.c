@@ -266,17 +266,7 @@ static ust_status draw_tool(dctx *x, const usti_surf *sf, const ust_vec3 *face,
     for (i = 0; i < nv; i++) {
         p[i] = usti_v3(face[i].x, face[i].y, face[i].z + dz);
     }
-    memset(&mm, 0, sizeof mm);
-    mm.pos = p;
-    mm.nrm = nrm;
-    mm.vertex_count = nv;
-    if (sf->tri != NULL) {
-        mm.tri = sf->tri;
-        mm.tri_count = sf->nt;
-    } else {
-        mm.grid_m = sf->m;
-        mm.grid_n = sf->n;
-    }
+    usti_surf_draw_mesh(sf, p, nrm, &mm);
     mm.colour = col;
     st = draw_mesh(x, &mm, nrm != NULL);
     if (st == UST_OK) {
@@ -323,17 +313,9 @@ static size_t dieset_scratch(const usti_surf *sf, size_t nl, size_t extra,
     size_t nv = sf->nv, tool, cyl, sheet;
     ust_draw_mesh mesh;
     ust_mesh_style s;
-    memset(&mesh, 0, sizeof mesh);
     ust_mesh_style_default(&s, NULL);
     s.sort = true;
-    if (sf->tri != NULL) {
-        mesh.tri = sf->tri;
-        mesh.tri_count = sf->nt;
-    } else {
-        mesh.grid_m = sf->m;
-        mesh.grid_n = sf->n;
-    }
-    mesh.vertex_count = nv;
+    usti_surf_draw_mesh(sf, NULL, NULL, &mesh);
     tool = ust_arena_cost(nv * sizeof(ust_vec3)) +
            ust_arena_cost(2u * (nl + 1u) * sizeof(ust_vec3)) +
            ust_raster_mesh_scratch_size(&mesh, &s);
@@ -376,13 +358,9 @@ size_t ust_scene_dieset_scratch_size(uint32_t m, uint32_t n, const ust_scene_opt
 size_t ust_scene_dieset_mesh_scratch_size(const ust_mesh *m, const ust_scene_opts *o)
 {
     usti_surf sf;
-    if (m == NULL || m->vertex_count < 3 || m->triangle_count < 1) {
+    if (!usti_surf_shape(&sf, m)) {
         return 0;
     }
-    memset(&sf, 0, sizeof sf);
-    sf.tri = m->tri;
-    sf.nv = m->vertex_count;
-    sf.nt = m->triangle_count;
     return dieset_scratch(&sf, WALL_CHUNK, usti_surf_mesh_size(m), o);
 }
 

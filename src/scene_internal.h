@@ -65,6 +65,10 @@ void usti_surf_grid(usti_surf *s, const ust_vec3 *pos, const ust_vec3 *nrm, uint
  * UST_EINVAL for an invalid mesh, UST_ENOMEM. */
 ust_status usti_surf_mesh(usti_surf *s, const ust_mesh *msh, ust_arena *scratch);
 
+/* The counts and triangles of mesh `msh` into s (no positions, lines or loops), for the
+ * scratch sizes; false (s cleared) for a mesh without 3 vertices and a triangle. */
+bool usti_surf_shape(usti_surf *s, const ust_mesh *msh);
+
 /* Bytes of scratch usti_surf_mesh takes (and keeps) for mesh `msh`. */
 size_t usti_surf_mesh_size(const ust_mesh *msh);
 
@@ -90,6 +94,10 @@ ust_status usti_surf_view(const usti_canvas *c, const usti_surf *s, ust_real vx,
 ust_status usti_draw_surf(usti_canvas *c, const ust_view *v, const usti_surf *s, ust_rgb colour,
                           const ust_scalar_field *f, ust_real lo, ust_real hi, uint8_t alpha,
                           ust_arena *scratch);
+
+/* Fills *mesh with the triangles of s (tri or grid), positions pos and normals nrm. */
+void usti_surf_draw_mesh(const usti_surf *s, const ust_vec3 *pos, const ust_vec3 *nrm,
+                         ust_draw_mesh *mesh);
 
 /* Bytes of scratch usti_draw_surf needs for s (s->tri given, or a grid). */
 size_t usti_surf_draw_scratch_size(const usti_surf *s, bool sort);
@@ -166,6 +174,11 @@ void usti_map2_fit(usti_map2 *m, ust_real x0, ust_real y0, ust_real x1, ust_real
                    ust_real bx, ust_real by, ust_real bw, ust_real bh);
 ust_real usti_map2_x(const usti_map2 *m, ust_real x);
 ust_real usti_map2_y(const usti_map2 *m, ust_real y);
+
+/* Draws the trim lines of b (its outline[] and its loops) through mapping mp in the
+ * foreground colour, `width` pixels wide. */
+void usti_draw_plane_loops(usti_canvas *c, const usti_map2 *mp, const usti_plane_blank *b,
+                           ust_real width);
 
 /* Draws a scale bar of a nice length (1, 2 or 5 times a power of ten mm) about a fifth
  * of max_px long, with its left end at (x, y). */

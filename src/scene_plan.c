@@ -305,7 +305,7 @@ static ust_status blank_draw(const usti_surf *sf, const usti_plane_blank *pb,
     ust_status st;
     size_t nv = sf->nv, i;
     int32_t top, ph, pw;
-    uint32_t step, l;
+    uint32_t step;
     const char *notes[2];
     int32_t fh;
     ust_rgb fill = {250, 236, 196}, line = {120, 130, 170}, flip = {220, 40, 40};
@@ -387,28 +387,8 @@ static ust_status blank_draw(const usti_surf *sf, const usti_plane_blank *pb,
     {
         /* The trim line (outline and holes), thick. */
         ust_raster_style s;
+        usti_draw_plane_loops(&c, &mp, pb, UST_R(2.0) * (ust_real)c.sc);
         ust_raster_style_overlay(&s);
-        s.width = UST_R(2.0) * (ust_real)c.sc;
-        for (i = 0; i < pb->outline_count; i++) {
-            ust_vec2 p = pb->outline[i], q = pb->outline[(i + 1) % pb->outline_count];
-            ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y), 0,
-                                     c.o.foreground);
-            ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y), 0,
-                                     c.o.foreground);
-            ust_raster_line(&c.r, &va, &vb, &s);
-        }
-        for (l = 0; l < pb->loop_count; l++) {
-            size_t k0 = pb->loop_start[l], k1 = pb->loop_start[l + 1u], k;
-            for (k = k0; k < k1; k++) {
-                ust_vec2 p = pb->pos[pb->loop_vertex[k]];
-                ust_vec2 q = pb->pos[pb->loop_vertex[k + 1u < k1 ? k + 1u : k0]];
-                ust_rvertex va = ust_rvertex_make(usti_map2_x(&mp, p.x), usti_map2_y(&mp, p.y),
-                                                  0, c.o.foreground);
-                ust_rvertex vb = ust_rvertex_make(usti_map2_x(&mp, q.x), usti_map2_y(&mp, q.y),
-                                                  0, c.o.foreground);
-                ust_raster_line(&c.r, &va, &vb, &s);
-            }
-        }
         /* The start points, numbered. */
         s.width = UST_R(6.0) * (ust_real)c.sc;
         for (i = 0; i < start_count; i++) {

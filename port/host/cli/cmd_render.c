@@ -416,6 +416,51 @@ static void part_view(const render_args *a, ust_scene_opts *so)
     }
 }
 
+/* The field --field of a strain result with --smooth, --ramp, --bands and --range. */
+static ust_status field_of(const render_args *a, const cli_strain_result *res,
+                           ust_scalar_field *f, cli_zone_map *zm, ust_arena *out)
+{
+    ust_status st = cli_scene_field(&res->field, &res->verdict, a->field, a->smooth != 0,
+                                    a->ramp, f, zm, out);
+    if (st == UST_OK) {
+        f->bands = (unsigned)a->bands;
+        if (a->have_range) {
+            f->lo = (ust_real)a->range_lo;
+            f->hi = (ust_real)a->range_hi;
+        }
+    }
+    return st;
+}
+
+/* The strain or FLD view of a strain result: of grid g with blank b, or of mesh m with
+ * blank mb. */
+static ust_status strain_view(cli_env *env, const render_args *a, const cli_strain_result *res,
+                              const ust_grid *g, const ust_blank *b, const ust_mesh *m,
+                              const ust_mesh_blank *mb, const ust_scene_opts *so,
+                              ust_image *img, ust_diag *d)
+{
+    cli_zone_map zm;
+    ust_status st;
+    if (a->v == V_STRAIN) {
+        ust_scalar_field f;
+        st = field_of(a, res, &f, &zm, &env->out);
+        if (st == UST_OK && m != NULL) {
+            st = ust_scene_strain_mesh(m, a->on_part != 0, a->on_blank ? mb : NULL, &f, so, img,
+                                       &env->out, &env->scratch, d);
+        } else if (st == UST_OK) {
+            st = ust_scene_strain(a->on_part ? g : NULL, a->on_blank ? b : NULL, &f, so, img,
+                                  &env->out, &env->scratch, d);
+        }
+    } else {
+        ust_fld_data fd;
+        st = cli_scene_fld(&res->field, &res->verdict, &fd, &zm, &env->out);
+        if (st == UST_OK) {
+            st = ust_scene_fld(&fd, so, img, &env->out, &env->scratch, d);
+        }
+    }
+    return st;
+}
+
 /* Every view of a whole part: the mesh views of ust_scene.h. */
 static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
 {
@@ -453,32 +498,12 @@ static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
     case V_STRAIN:
     case V_FLD: {
         cli_strain_result res;
-        cli_zone_map zm;
         ust_material mat;
         if ((rc = cli_strain_material("render", &a->so, &mat)) != 0 ||
             (rc = cli_strain_run_mesh(env, a->path, &pm, &dm.b, &mat, a->so.margin, &res)) != 0) {
             return rc;
         }
-        if (a->v == V_STRAIN) {
-            ust_scalar_field f;
-            st = cli_scene_field(&res.field, &res.verdict, a->field, a->smooth != 0, a->ramp, &f,
-                                 &zm, &env->out);
-            if (st == UST_OK) {
-                f.bands = (unsigned)a->bands;
-                if (a->have_range) {
-                    f.lo = (ust_real)a->range_lo;
-                    f.hi = (ust_real)a->range_hi;
-                }
-                st = ust_scene_strain_mesh(&pm.mesh, a->on_part != 0, a->on_blank ? &dm.b : NULL,
-                                           &f, &so, &img, &env->out, &env->scratch, &d);
-            }
-        } else {
-            ust_fld_data fd;
-            st = cli_scene_fld(&res.field, &res.verdict, &fd, &zm, &env->out);
-            if (st == UST_OK) {
-                st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
-            }
-        }
+        st = strain_view(env, a, &res, NULL, NULL, &pm.mesh, &dm.b, &so, &img, &d);
         break;
     }
     case V_GAUSS: {
@@ -600,33 +625,13 @@ int cli_cmd_render(cli_env *env, int argc, char **argv)
     case V_FLD: {
         ust_blank b;
         cli_strain_result res;
-        cli_zone_map zm;
         if (develop(env, &a, &g, &b) != 0) {
             return CLI_FAIL;
         }
         if ((rc = strains(env, &a, &g, &b, &res)) != 0) {
             return rc;
         }
-        if (a.v == V_STRAIN) {
-            ust_scalar_field f;
-            st = cli_scene_field(&res.field, &res.verdict, a.field, a.smooth != 0, a.ramp, &f,
-                                 &zm, &env->out);
-            if (st == UST_OK) {
-                f.bands = (unsigned)a.bands;
-                if (a.have_range) {
-                    f.lo = (ust_real)a.range_lo;
-                    f.hi = (ust_real)a.range_hi;
-                }
-                st = ust_scene_strain(a.on_part ? &g : NULL, a.on_blank ? &b : NULL, &f, &so,
-                                      &img, &env->out, &env->scratch, &d);
-            }
-        } else {
-            ust_fld_data fd;
-            st = cli_scene_fld(&res.field, &res.verdict, &fd, &zm, &env->out);
-            if (st == UST_OK) {
-                st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
-            }
-        }
+        st = strain_view(env, &a, &res, &g, &b, NULL, NULL, &so, &img, &d);
         break;
     }
     case V_GAUSS: {
