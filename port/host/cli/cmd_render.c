@@ -461,6 +461,38 @@ static ust_status strain_view(cli_env *env, const render_args *a, const cli_stra
     return st;
 }
 
+/* The Gaussian map of grid g or (g NULL) mesh m into *st; returns CLI_FAIL when the grid's
+ * map failed (printed), else 0. */
+static int gauss_view(cli_env *env, const render_args *a, const ust_grid *g, const ust_mesh *m,
+                      const ust_scene_opts *so, ust_image *img, ust_diag *d, ust_status *st)
+{
+    ust_vis_opts vo;
+    ust_vis_result vr;
+    ust_gmap gm;
+    ust_vec3 circle, best;
+    ust_vis_orient orient = a->inward ? UST_VIS_INWARD : UST_VIS_OUTWARD;
+    ust_vis_opts_default(&vo);
+    vo.direction = v3(a->dir);
+    *st = UST_OK;
+    if (m == NULL) {
+        if (cli_visibility_grid(env, a->path, g, orient, &vo, &gm, &vr) != 0) {
+            return CLI_FAIL;
+        }
+    } else {
+        *st = ust_vis_gmap_mesh(m, orient, &gm, &env->out, d);
+        if (*st == UST_OK) {
+            ust_diag_clear(d);
+            *st = ust_vis_analyse(&gm, &vo, &vr, &env->scratch, d);
+        }
+    }
+    if (*st == UST_OK) {
+        ust_scene_gauss_dirs(&vr, &circle, &best);
+        *st = ust_scene_gauss(gm.n, gm.count, circle, v3(a->dir), best, so, img, &env->out,
+                              &env->scratch, d);
+    }
+    return 0;
+}
+
 /* Every view of a whole part: the mesh views of ust_scene.h. */
 static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
 {
@@ -506,26 +538,11 @@ static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
         st = strain_view(env, a, &res, NULL, NULL, &pm.mesh, &dm.b, &so, &img, &d);
         break;
     }
-    case V_GAUSS: {
-        ust_vis_opts vo;
-        ust_vis_result vr;
-        ust_gmap gm;
-        ust_vec3 circle, best;
-        ust_vis_opts_default(&vo);
-        vo.direction = v3(a->dir);
-        st = ust_vis_gmap_mesh(&pm.mesh, a->inward ? UST_VIS_INWARD : UST_VIS_OUTWARD, &gm,
-                               &env->out, &d);
-        if (st == UST_OK) {
-            ust_diag_clear(&d);
-            st = ust_vis_analyse(&gm, &vo, &vr, &env->scratch, &d);
-        }
-        if (st == UST_OK) {
-            ust_scene_gauss_dirs(&vr, &circle, &best);
-            st = ust_scene_gauss(gm.n, gm.count, circle, v3(a->dir), best, &so, &img, &env->out,
-                                 &env->scratch, &d);
+    case V_GAUSS:
+        if (gauss_view(env, a, NULL, &pm.mesh, &so, &img, &d, &st) != 0) {
+            return CLI_FAIL;
         }
         break;
-    }
     case V_DIESET:
         st = ust_scene_dieset_mesh(&pm.mesh, &a->vo.dims, &so, &img, &env->out, &env->scratch,
                                    &d);
@@ -634,22 +651,11 @@ int cli_cmd_render(cli_env *env, int argc, char **argv)
         st = strain_view(env, &a, &res, &g, &b, NULL, NULL, &so, &img, &d);
         break;
     }
-    case V_GAUSS: {
-        ust_vis_opts vo;
-        ust_vis_result vr;
-        ust_gmap gm;
-        ust_vec3 circle, best;
-        ust_vis_opts_default(&vo);
-        vo.direction = v3(a.dir);
-        if (cli_visibility_grid(env, a.path, &g, a.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD,
-                                &vo, &gm, &vr) != 0) {
+    case V_GAUSS:
+        if (gauss_view(env, &a, &g, NULL, &so, &img, &d, &st) != 0) {
             return CLI_FAIL;
         }
-        ust_scene_gauss_dirs(&vr, &circle, &best);
-        st = ust_scene_gauss(gm.n, gm.count, circle, v3(a.dir), best, &so, &img, &env->out,
-                             &env->scratch, &d);
         break;
-    }
     case V_DIESET:
         st = ust_scene_dieset(&g, &a.vo.dims, &so, &img, &env->out, &env->scratch, &d);
         break;
