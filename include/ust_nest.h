@@ -171,6 +171,15 @@ UST_API ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int c
                                    const ust_scene_opts *o, ust_image *img, ust_arena *out,
                                    ust_arena *scratch, ust_diag *diag);
 
+/* ust_scene_strip of a whole part's blank: mesh blank b of mesh m (ust_develop_mesh), each
+ * copy filled with the mesh's triangles and outlined by every loop of the blank (outline
+ * and holes). Returns as ust_scene_strip; UST_EINVAL also if m is invalid or b is not of
+ * m. Memory: as ust_scene_strip. Time: O(copies rows T + pixels). */
+UST_API ust_status ust_scene_strip_mesh(const ust_mesh_blank *b, const ust_mesh *m,
+                                        const ust_strip *s, int copies,
+                                        const ust_scene_opts *o, ust_image *img,
+                                        ust_arena *out, ust_arena *scratch, ust_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

@@ -869,9 +869,18 @@ static ust_rvertex strip_mapped(const usti_map2 *mp, ust_vec2 p, ust_rgb c)
     return ust_rvertex_make(usti_map2_x(mp, p.x), usti_map2_y(mp, p.y), 0, c);
 }
 
-ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
-                           const ust_scene_opts *o, ust_image *img, ust_arena *out,
-                           ust_arena *scratch, ust_diag *diag)
+/* Trim point k of a strip view's blank: of the grid blank's outline, or of the mesh
+ * blank's loops (every loop, one after the other). */
+static ust_vec2 trim_point(const ust_blank *b, const ust_mesh_blank *mb, size_t k)
+{
+    return b != NULL ? b->outline[k] : mb->pos[mb->loop_vertex[k]];
+}
+
+/* The strip view of grid blank b, or (b NULL) of mesh blank mb of mesh m. */
+static ust_status strip_draw(const ust_blank *b, const ust_mesh_blank *mb, const ust_mesh *m,
+                             const ust_strip *s, int copies, const ust_scene_opts *o,
+                             ust_image *img, ust_arena *out, ust_arena *scratch,
+                             ust_diag *diag)
 {
     ust_arena_mark mo = ust_arena_save(out), ms = ust_arena_save(scratch);
     usti_canvas c;
@@ -886,10 +895,7 @@ ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
     size_t k = 0, i;
     int row, cp;
     ust_status st;
-    if (b == NULL || b->pos == NULL || b->m < 2 || b->n < 2 || b->outline == NULL ||
-        b->outline_count < 3) {
-        return ust_diag_set(diag, UST_EINVAL, "strip view: the blank is empty");
-    }
+    size_t np = b != NULL ? b->outline_count : mb->loop_start[mb->loop_count];
     if (s == NULL || (s->rows != 1 && s->rows != 2) || copies < 3 || copies > 64) {
         return ust_diag_set(diag, UST_EINVAL, "strip view: needs a layout of 1 or 2 rows and "
                                               "3 to 64 copies");
@@ -919,8 +925,8 @@ ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
     fh = usti_canvas_notes(&c, notes, 1, false);
     for (row = 0; row < s->rows; row++) {
         for (cp = 0; cp < copies; cp++) {
-            for (i = 0; i < b->outline_count; i++) {
-                ust_vec2 q = ust_strip_place(s, b->outline[i], row, cp);
+            for (i = 0; i < np; i++) {
+                ust_vec2 q = ust_strip_place(s, trim_point(b, mb, i), row, cp);
                 x0 = usti_min(x0, q.x);
                 x1 = usti_max(x1, q.x);
             }
@@ -964,8 +970,37 @@ ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
     }
     for (row = 0; row < s->rows; row++) {
         for (cp = 0; cp < copies; cp++) {
-            uint32_t ii, jj, rows = ust_grid_lines_drawn(b->m), cols = ust_grid_lines_drawn(b->n);
             ust_rgb f = fills[row];
+            if (b == NULL) {
+                /* A mesh blank: every triangle, then every loop (outline and holes). */
+                size_t t;
+                uint32_t l;
+                for (t = 0; t < m->triangle_count; t++) {
+                    ust_rvertex tv[3];
+                    int q;
+                    for (q = 0; q < 3; q++) {
+                        tv[q] = strip_mapped(
+                            &mp, ust_strip_place(s, mb->pos[m->tri[3u * t + (size_t)q]], row, cp),
+                            f);
+                    }
+                    ust_raster_tri(&c.r, tv, &st_fill);
+                }
+                st_line.width = UST_R(1.5) * (ust_real)c.sc;
+                for (l = 0; l < mb->loop_count; l++) {
+                    size_t k0 = mb->loop_start[l], k1 = mb->loop_start[l + 1u], q;
+                    for (q = k0; q < k1; q++) {
+                        ust_vec2 p = ust_strip_place(s, trim_point(b, mb, q), row, cp);
+                        ust_vec2 e = ust_strip_place(s, trim_point(b, mb, q + 1u < k1 ? q + 1u : k0),
+                                                     row, cp);
+                        ust_rvertex va = strip_mapped(&mp, p, c.o.foreground);
+                        ust_rvertex vb = strip_mapped(&mp, e, c.o.foreground);
+                        ust_raster_line(&c.r, &va, &vb, &st_line);
+                    }
+                }
+                continue;
+            }
+            {
+            uint32_t ii, jj, rows = ust_grid_lines_drawn(b->m), cols = ust_grid_lines_drawn(b->n);
             /* A flat fill: the cells between the drawn lines of the mapped grid (all of
              * them up to 200 a side; a 1000 x 1000 blank's copies were 10 M triangles). */
             for (ii = 0; ii + 1 < rows; ii++) {
@@ -990,6 +1025,7 @@ ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
                 ust_rvertex va = strip_mapped(&mp, p, c.o.foreground), vb = strip_mapped(&mp, q, c.o.foreground);
                 ust_raster_line(&c.r, &va, &vb, &st_line);
             }
+            }
         }
     }
     {
@@ -1000,8 +1036,8 @@ ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
         size_t kk = 0;
         int32_t y;
         ust_real left = UST_REAL_MAX;
-        for (i = 0; i < b->outline_count; i++) {
-            left = usti_min(left, ust_strip_place(s, b->outline[i], 0, 0).x);
+        for (i = 0; i < np; i++) {
+            left = usti_min(left, ust_strip_place(s, trim_point(b, mb, i), 0, 0).x);
         }
         p0.x = left;
         p0.y = 0;
@@ -1036,4 +1072,31 @@ ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
     ust_arena_restore(scratch, ms);
     *img = c.r.img;
     return UST_OK;
+}
+
+ust_status ust_scene_strip(const ust_blank *b, const ust_strip *s, int copies,
+                           const ust_scene_opts *o, ust_image *img, ust_arena *out,
+                           ust_arena *scratch, ust_diag *diag)
+{
+    if (b == NULL || b->pos == NULL || b->m < 2 || b->n < 2 || b->outline == NULL ||
+        b->outline_count < 3) {
+        return ust_diag_set(diag, UST_EINVAL, "strip view: the blank is empty");
+    }
+    return strip_draw(b, NULL, NULL, s, copies, o, img, out, scratch, diag);
+}
+
+ust_status ust_scene_strip_mesh(const ust_mesh_blank *b, const ust_mesh *m, const ust_strip *s,
+                                int copies, const ust_scene_opts *o, ust_image *img,
+                                ust_arena *out, ust_arena *scratch, ust_diag *diag)
+{
+    usti_plane_blank pb;
+    ust_status st = usti_mesh_check(m, "strip view", diag);
+    if (st != UST_OK) {
+        return st;
+    }
+    if (!usti_mesh_plane_blank(b, m, &pb) || b->loop_count < 1 || b->loop_start[b->loop_count] < 3) {
+        return ust_diag_set(diag, UST_EINVAL, "strip view: the blank is empty or not of the "
+                                              "mesh");
+    }
+    return strip_draw(NULL, b, m, s, copies, o, img, out, scratch, diag);
 }
