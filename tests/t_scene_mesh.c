@@ -365,3 +365,36 @@ void test_scene_mesh_forming(ustt *t)
         CHECK(ust_arena_high_water(&t->scratch) <= ust_scene_dieset_mesh_scratch_size(&p.m, &o));
     }
 }
+
+void test_scene_mesh_strip(ustt *t)
+{
+    plate solid, holed;
+    ust_scene_opts o;
+    ust_strip s;
+    ust_image a, b;
+    ust_diag d;
+    ust_rgb fill = {250, 236, 196};
+    size_t na, nb;
+    CHECK_OK(make_plate(t, 5, false, &solid));
+    CHECK_OK(make_plate(t, 5, true, &holed));
+    memset(&s, 0, sizeof s);
+    s.rows = 1;
+    s.pitch_mm = UST_R(55.0);
+    s.width_mm = UST_R(60.0);
+    s.shift_x = UST_R(5.0);
+    s.shift_y = UST_R(5.0);
+    s.bridge = UST_R(5.0);
+    s.utilisation = UST_R(0.75);
+    ust_scene_opts_default(&o, 240, 120);
+    CHECK_OK(ust_scene_strip_mesh(&solid.b, &solid.m, &s, 3, &o, &a, &t->out, &t->scratch, &d));
+    CHECK_OK(ust_scene_strip_mesh(&holed.b, &holed.m, &s, 3, &o, &b, &t->out, &t->scratch, &d));
+    na = count_colour(&a, fill);
+    nb = count_colour(&b, fill);
+    /* Three copies, each with its hole open. */
+    CHECK(na > 600 && nb < na - na / 30 && nb > na - na / 6);
+    CHECK_ST(ust_scene_strip_mesh(&holed.b, &holed.m, &s, 2, &o, &b, &t->out, &t->scratch, &d),
+             UST_EINVAL);
+    holed.b.vertex_count--;
+    CHECK_ST(ust_scene_strip_mesh(&holed.b, &holed.m, &s, 3, &o, &b, &t->out, &t->scratch, &d),
+             UST_EINVAL);
+}
