@@ -7,6 +7,9 @@
 
 if want partscene && have render; then
     PSC=$T/partscene
+    # Whole parts take more arena than the 16 MiB a sanitizer run gives (sheet_hole.igs
+    # about 20 MB to mesh): the cases ask for their own.
+    PSA="--arena-bytes 268435456"
     mkdir -p "$PSC"
 
     # enclosed.py PPM MODE N: at least N background regions enclosed by the drawing (holes
@@ -65,34 +68,34 @@ PYEOF
 
     for v in part blank strain fld gauss dieset forming; do
         begin "partscene: render --view $v of a trimmed part with a hole draws the whole part"
-        ust render "$FIX/sheet_hole.igs" --view $v --size 320x240 --out "$PSC/sh_$v.png"
+        ust $PSA render "$FIX/sheet_hole.igs" --view $v --size 320x240 --out "$PSC/sh_$v.png"
         rc_is 0 && is_png "$PSC/sh_$v.png" 320 240 && err_has 'whole part, [0-9]+ triangles' &&
             no_tmp "$PSC"
     done
 
     begin "partscene: render --view strain --field zone and --smooth on a whole part"
-    ust --quiet render "$FIX/sheet_hole.igs" --view strain --field zone --size 320x240 \
+    ust $PSA --quiet render "$FIX/sheet_hole.igs" --view strain --field zone --size 320x240 \
         --out "$PSC/sh_zone.png"
     rc_is 0 && is_png "$PSC/sh_zone.png" 320 240 &&
-        ust --quiet render "$FIX/sheet_hole.igs" --view strain --field thinning --smooth \
+        ust $PSA --quiet render "$FIX/sheet_hole.igs" --view strain --field thinning --smooth \
             --on blank --size 320x240 --out "$PSC/sh_thin.png"
     rc_is 0 && is_png "$PSC/sh_thin.png" 320 240
 
     cp "$PSC/enclosed.py" "$T/py_$$.py"
-    ust --quiet render "$FIX/sheet_hole.igs" --view blank --size 400x300 --out "$PSC/sh_blank.ppm"
+    ust $PSA --quiet render "$FIX/sheet_hole.igs" --view blank --size 400x300 --out "$PSC/sh_blank.ppm"
     py_case "partscene: the blank of sheet_hole.igs shows its hole" "$PSC/sh_blank.ppm" blank 1
-    ust --quiet render "$FIX/sheet_hole.igs" --view part --size 400x300 --out "$PSC/sh_part.ppm"
+    ust $PSA --quiet render "$FIX/sheet_hole.igs" --view part --size 400x300 --out "$PSC/sh_part.ppm"
     py_case "partscene: the part view of sheet_hole.igs shows its hole" "$PSC/sh_part.ppm" part 1
-    ust --quiet render "$FIX/dome_panel.igs" --view blank --footprint none --size 400x300 \
+    ust $PSA --quiet render "$FIX/dome_panel.igs" --view blank --footprint none --size 400x300 \
         --out "$PSC/dp_blank.ppm"
     py_case "partscene: the blank of dome_panel.igs shows the apex hole and the bolt hole" \
         "$PSC/dp_blank.ppm" blank 2
-    ust --quiet render "$FIX/dome_panel.igs" --view part --size 400x300 --out "$PSC/dp_part.ppm"
+    ust $PSA --quiet render "$FIX/dome_panel.igs" --view part --size 400x300 --out "$PSC/dp_part.ppm"
     py_case "partscene: the part view of dome_panel.igs shows both holes" \
         "$PSC/dp_part.ppm" part 2
 
     begin "partscene: the blank over its footprint is not covered by it"
-    ust --quiet render "$FIX/dome_panel.igs" --view blank --size 400x300 --out "$PSC/dp_over.ppm"
+    ust $PSA --quiet render "$FIX/dome_panel.igs" --view blank --size 400x300 --out "$PSC/dp_over.ppm"
     rc_is 0 && live && {
         _fill=$(od -An -v -tu1 -j15 "$PSC/dp_over.ppm" | tr -s ' ' '\n' | grep -v '^$' |
             paste - - - | grep -c '^250	236	196$')
@@ -100,53 +103,54 @@ PYEOF
     }
 
     begin "partscene: the part view's note counts the mesh's triangles, not a grid"
-    ust render "$FIX/dome_panel.igs" --view part --size 320x240 --out "$PSC/dp_part.png"
+    ust $PSA render "$FIX/dome_panel.igs" --view part --size 320x240 --out "$PSC/dp_part.png"
     rc_is 0 && err_has 'whole part, [0-9]+ triangles' && err_lacks 'grid'
 
     begin "partscene: render of an STL written by unstamp mesh --out"
-    ust --quiet mesh "$FIX/dome_panel.igs" --out "$PSC/dome.stl"
-    rc_is 0 && ust render "$PSC/dome.stl" --view strain --field zone --size 320x240 \
+    ust $PSA --quiet mesh "$FIX/dome_panel.igs" --out "$PSC/dome.stl"
+    rc_is 0 && ust $PSA render "$PSC/dome.stl" --view strain --field zone --size 320x240 \
         --out "$PSC/stl_zone.png"
     rc_is 0 && is_png "$PSC/stl_zone.png" 320 240 && err_has 'whole part'
     for v in part blank dieset forming gauss; do
         begin "partscene: render --view $v of the STL"
-        ust --quiet render "$PSC/dome.stl" --view $v --size 200x150 --out "$PSC/stl_$v.png"
+        ust $PSA --quiet render "$PSC/dome.stl" --view $v --size 200x150 --out "$PSC/stl_$v.png"
         rc_is 0 && is_png "$PSC/stl_$v.png" 200 150
     done
 
     begin "partscene: --surface DE keeps the grid path (one face on its grid)"
-    ust render "$FIX/dome_panel.igs" --surface 27 --view part --size 200x150 --grid 20x20 \
+    ust $PSA render "$FIX/dome_panel.igs" --surface 27 --view part --size 200x150 --grid 20x20 \
         --out "$PSC/dp_27.png"
     rc_is 0 && is_png "$PSC/dp_27.png" 200 150 && err_lacks 'whole part'
 
     begin "partscene: a file of one untrimmed surface keeps the grid path"
-    ust render "$FIX/hood.igs" --view part --size 200x150 --grid 20x20 --out "$PSC/hood.png"
+    ust $PSA render "$FIX/hood.igs" --view part --size 200x150 --grid 20x20 --out "$PSC/hood.png"
     rc_is 0 && err_lacks 'whole part'
 
     begin "partscene: --side applies to a whole part, not with --surface"
-    ust render "$FIX/dome_panel.igs" --surface 27 --side outer --view part --out "$PSC/x.png"
+    ust $PSA render "$FIX/dome_panel.igs" --surface 27 --side outer --view part --out "$PSC/x.png"
     usage_checks && err_has 'surface' && file_absent "$PSC/x.png"
 
     begin "partscene: --method thesis on a whole part is refused (exit 2)"
-    ust render "$FIX/dome_panel.igs" --view blank --method thesis --out "$PSC/x.png"
+    ust $PSA render "$FIX/dome_panel.igs" --view blank --method thesis --out "$PSC/x.png"
     usage_checks && err_has 'whole part' && file_absent "$PSC/x.png"
 
     begin "partscene: render --view forming --start thesis on a whole part is refused (exit 2)"
-    ust render "$FIX/dome_panel.igs" --view forming --start thesis --out "$PSC/x.png"
+    ust $PSA render "$FIX/dome_panel.igs" --view forming --start thesis --out "$PSC/x.png"
     usage_checks && err_has 'start thesis' && file_absent "$PSC/x.png"
 
     begin "partscene: the forming view of a whole part moves the sheet with --w"
-    ust --quiet render "$FIX/sheet_hole.igs" --view forming --w 0 --size 200x150 \
+    ust $PSA --quiet render "$FIX/sheet_hole.igs" --view forming --w 0 --size 200x150 \
         --out "$PSC/f0.ppm"
-    rc_is 0 && ust --quiet render "$FIX/sheet_hole.igs" --view forming --w 1 --size 200x150 \
+    rc_is 0 && ust $PSA --quiet render "$FIX/sheet_hole.igs" --view forming --w 1 --size 200x150 \
         --out "$PSC/f1.ppm"
     rc_is 0 && live && cmp -s "$PSC/f0.ppm" "$PSC/f1.ppm" && no "--w 0 and --w 1 draw the same"
 fi
 
 if want partscene && have animate; then
+    PSA="--arena-bytes 268435456"
     begin "partscene: animate a whole part: frames and the GIF"
     rm -rf "$T/partscene/anim"
-    ust animate "$FIX/dome_panel.igs" --frames 3 --size 160x120 --out "$T/partscene/anim"
+    ust $PSA animate "$FIX/dome_panel.igs" --frames 3 --size 160x120 --out "$T/partscene/anim"
     rc_is 0 && is_png "$T/partscene/anim/frame_0000.png" 160 120 &&
         is_png "$T/partscene/anim/frame_0002.png" 160 120 &&
         [ -s "$T/partscene/anim/forming.gif" ] || no "no GIF"
@@ -155,18 +159,18 @@ if want partscene && have animate; then
 
     begin "partscene: animate a whole part --start flat"
     rm -rf "$T/partscene/flat"
-    ust --quiet animate "$FIX/sheet_hole.igs" --frames 2 --start flat --size 160x120 \
+    ust $PSA --quiet animate "$FIX/sheet_hole.igs" --frames 2 --start flat --size 160x120 \
         --frames-only --out "$T/partscene/flat"
     rc_is 0 && is_png "$T/partscene/flat/frame_0001.png" 160 120
 
     begin "partscene: animate --start thesis on a whole part is refused, nothing written"
     rm -rf "$T/partscene/th"
-    ust animate "$FIX/dome_panel.igs" --frames 3 --start thesis --out "$T/partscene/th"
+    ust $PSA animate "$FIX/dome_panel.igs" --frames 3 --start thesis --out "$T/partscene/th"
     usage_checks && err_has 'whole part' && file_absent "$T/partscene/th"
 
     begin "partscene: animate an STL"
     rm -rf "$T/partscene/stl"
-    ust --quiet animate "$T/partscene/dome.stl" --frames 2 --size 160x120 --gif-only \
+    ust $PSA --quiet animate "$T/partscene/dome.stl" --frames 2 --size 160x120 --gif-only \
         --out "$T/partscene/stl"
     rc_is 0 && [ -s "$T/partscene/stl/forming.gif" ] || no "no GIF of the STL"
 fi
