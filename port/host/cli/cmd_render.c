@@ -90,13 +90,15 @@ static const struct {
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: unstamp render FILE.igs --view V --out F.png|F.ppm|F.gif|- [options]\n\n"
+            "usage: unstamp render FILE --view V --out F.png|F.ppm|F.gif|- [options]\n\n"
             "Draws one view of the part with unstamp's own rasteriser into an image (PNG,\n"
             "binary PPM or a one-frame GIF by the extension; '-' is PPM on standard output).\n\n"
             "views:\n"
-            "  part      the shaded surface with its parameter grid\n"
+            "  part      the shaded surface with its parameter grid (a whole part: its\n"
+            "            face boundaries, outline and holes)\n"
             "  blank     the developed blank: mapped grid, trim line, start points, over or\n"
-            "            beside the part's footprint (thesis figures 8 and 10)\n"
+            "            beside the part's footprint (thesis figures 8 and 10); a whole\n"
+            "            part's blank with its face boundaries, outline and holes\n"
             "  strain    a strain field or the formability zones on the part and/or the\n"
             "            blank, with its legend (figures 30 and 31)\n"
             "  fld       the forming-limit diagram: every triangle's (e2, e1), coloured by\n"
@@ -414,6 +416,83 @@ static void part_view(const render_args *a, ust_scene_opts *so)
     }
 }
 
+/* The field --field of a strain result with --smooth, --ramp, --bands and --range. */
+static ust_status field_of(const render_args *a, const cli_strain_result *res,
+                           ust_scalar_field *f, cli_zone_map *zm, ust_arena *out)
+{
+    ust_status st = cli_scene_field(&res->field, &res->verdict, a->field, a->smooth != 0,
+                                    a->ramp, f, zm, out);
+    if (st == UST_OK) {
+        f->bands = (unsigned)a->bands;
+        if (a->have_range) {
+            f->lo = (ust_real)a->range_lo;
+            f->hi = (ust_real)a->range_hi;
+        }
+    }
+    return st;
+}
+
+/* The strain or FLD view of a strain result: of grid g with blank b, or of mesh m with
+ * blank mb. */
+static ust_status strain_view(cli_env *env, const render_args *a, const cli_strain_result *res,
+                              const ust_grid *g, const ust_blank *b, const ust_mesh *m,
+                              const ust_mesh_blank *mb, const ust_scene_opts *so,
+                              ust_image *img, ust_diag *d)
+{
+    cli_zone_map zm;
+    ust_status st;
+    if (a->v == V_STRAIN) {
+        ust_scalar_field f;
+        st = field_of(a, res, &f, &zm, &env->out);
+        if (st == UST_OK && m != NULL) {
+            st = ust_scene_strain_mesh(m, a->on_part != 0, a->on_blank ? mb : NULL, &f, so, img,
+                                       &env->out, &env->scratch, d);
+        } else if (st == UST_OK) {
+            st = ust_scene_strain(a->on_part ? g : NULL, a->on_blank ? b : NULL, &f, so, img,
+                                  &env->out, &env->scratch, d);
+        }
+    } else {
+        ust_fld_data fd;
+        st = cli_scene_fld(&res->field, &res->verdict, &fd, &zm, &env->out);
+        if (st == UST_OK) {
+            st = ust_scene_fld(&fd, so, img, &env->out, &env->scratch, d);
+        }
+    }
+    return st;
+}
+
+/* The Gaussian map of grid g or (g NULL) mesh m into *st; returns CLI_FAIL when the grid's
+ * map failed (printed), else 0. */
+static int gauss_view(cli_env *env, const render_args *a, const ust_grid *g, const ust_mesh *m,
+                      const ust_scene_opts *so, ust_image *img, ust_diag *d, ust_status *st)
+{
+    ust_vis_opts vo;
+    ust_vis_result vr;
+    ust_gmap gm;
+    ust_vec3 circle, best;
+    ust_vis_orient orient = a->inward ? UST_VIS_INWARD : UST_VIS_OUTWARD;
+    ust_vis_opts_default(&vo);
+    vo.direction = v3(a->dir);
+    *st = UST_OK;
+    if (m == NULL) {
+        if (cli_visibility_grid(env, a->path, g, orient, &vo, &gm, &vr) != 0) {
+            return CLI_FAIL;
+        }
+    } else {
+        *st = ust_vis_gmap_mesh(m, orient, &gm, &env->out, d);
+        if (*st == UST_OK) {
+            ust_diag_clear(d);
+            *st = ust_vis_analyse(&gm, &vo, &vr, &env->scratch, d);
+        }
+    }
+    if (*st == UST_OK) {
+        ust_scene_gauss_dirs(&vr, &circle, &best);
+        *st = ust_scene_gauss(gm.n, gm.count, circle, v3(a->dir), best, so, img, &env->out,
+                              &env->scratch, d);
+    }
+    return 0;
+}
+
 /* Every view of a whole part: the mesh views of ust_scene.h. */
 static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
 {
@@ -451,54 +530,19 @@ static int render_mesh(cli_env *env, render_args *a, uint64_t t0)
     case V_STRAIN:
     case V_FLD: {
         cli_strain_result res;
-        cli_zone_map zm;
         ust_material mat;
         if ((rc = cli_strain_material("render", &a->so, &mat)) != 0 ||
             (rc = cli_strain_run_mesh(env, a->path, &pm, &dm.b, &mat, a->so.margin, &res)) != 0) {
             return rc;
         }
-        if (a->v == V_STRAIN) {
-            ust_scalar_field f;
-            st = cli_scene_field(&res.field, &res.verdict, a->field, a->smooth != 0, a->ramp, &f,
-                                 &zm, &env->out);
-            if (st == UST_OK) {
-                f.bands = (unsigned)a->bands;
-                if (a->have_range) {
-                    f.lo = (ust_real)a->range_lo;
-                    f.hi = (ust_real)a->range_hi;
-                }
-                st = ust_scene_strain_mesh(&pm.mesh, a->on_part != 0, a->on_blank ? &dm.b : NULL,
-                                           &f, &so, &img, &env->out, &env->scratch, &d);
-            }
-        } else {
-            ust_fld_data fd;
-            st = cli_scene_fld(&res.field, &res.verdict, &fd, &zm, &env->out);
-            if (st == UST_OK) {
-                st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
-            }
-        }
+        st = strain_view(env, a, &res, NULL, NULL, &pm.mesh, &dm.b, &so, &img, &d);
         break;
     }
-    case V_GAUSS: {
-        ust_vis_opts vo;
-        ust_vis_result vr;
-        ust_gmap gm;
-        ust_vec3 circle, best;
-        ust_vis_opts_default(&vo);
-        vo.direction = v3(a->dir);
-        st = ust_vis_gmap_mesh(&pm.mesh, a->inward ? UST_VIS_INWARD : UST_VIS_OUTWARD, &gm,
-                               &env->out, &d);
-        if (st == UST_OK) {
-            ust_diag_clear(&d);
-            st = ust_vis_analyse(&gm, &vo, &vr, &env->scratch, &d);
-        }
-        if (st == UST_OK) {
-            ust_scene_gauss_dirs(&vr, &circle, &best);
-            st = ust_scene_gauss(gm.n, gm.count, circle, v3(a->dir), best, &so, &img, &env->out,
-                                 &env->scratch, &d);
+    case V_GAUSS:
+        if (gauss_view(env, a, NULL, &pm.mesh, &so, &img, &d, &st) != 0) {
+            return CLI_FAIL;
         }
         break;
-    }
     case V_DIESET:
         st = ust_scene_dieset_mesh(&pm.mesh, &a->vo.dims, &so, &img, &env->out, &env->scratch,
                                    &d);
@@ -598,51 +642,20 @@ int cli_cmd_render(cli_env *env, int argc, char **argv)
     case V_FLD: {
         ust_blank b;
         cli_strain_result res;
-        cli_zone_map zm;
         if (develop(env, &a, &g, &b) != 0) {
             return CLI_FAIL;
         }
         if ((rc = strains(env, &a, &g, &b, &res)) != 0) {
             return rc;
         }
-        if (a.v == V_STRAIN) {
-            ust_scalar_field f;
-            st = cli_scene_field(&res.field, &res.verdict, a.field, a.smooth != 0, a.ramp, &f,
-                                 &zm, &env->out);
-            if (st == UST_OK) {
-                f.bands = (unsigned)a.bands;
-                if (a.have_range) {
-                    f.lo = (ust_real)a.range_lo;
-                    f.hi = (ust_real)a.range_hi;
-                }
-                st = ust_scene_strain(a.on_part ? &g : NULL, a.on_blank ? &b : NULL, &f, &so,
-                                      &img, &env->out, &env->scratch, &d);
-            }
-        } else {
-            ust_fld_data fd;
-            st = cli_scene_fld(&res.field, &res.verdict, &fd, &zm, &env->out);
-            if (st == UST_OK) {
-                st = ust_scene_fld(&fd, &so, &img, &env->out, &env->scratch, &d);
-            }
-        }
+        st = strain_view(env, &a, &res, &g, &b, NULL, NULL, &so, &img, &d);
         break;
     }
-    case V_GAUSS: {
-        ust_vis_opts vo;
-        ust_vis_result vr;
-        ust_gmap gm;
-        ust_vec3 circle, best;
-        ust_vis_opts_default(&vo);
-        vo.direction = v3(a.dir);
-        if (cli_visibility_grid(env, a.path, &g, a.inward ? UST_VIS_INWARD : UST_VIS_OUTWARD,
-                                &vo, &gm, &vr) != 0) {
+    case V_GAUSS:
+        if (gauss_view(env, &a, &g, NULL, &so, &img, &d, &st) != 0) {
             return CLI_FAIL;
         }
-        ust_scene_gauss_dirs(&vr, &circle, &best);
-        st = ust_scene_gauss(gm.n, gm.count, circle, v3(a.dir), best, &so, &img, &env->out,
-                             &env->scratch, &d);
         break;
-    }
     case V_DIESET:
         st = ust_scene_dieset(&g, &a.vo.dims, &so, &img, &env->out, &env->scratch, &d);
         break;
