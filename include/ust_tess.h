@@ -93,6 +93,14 @@ extern "C" {
 #define UST_TESS_CURV_SHARE UST_R(0.05)
 #endif
 
+/* @@ UST_TESS_RULED_RATIO: a face of degree 1 (one span) in one direction is tessellated
+ * in rows along its rulings (through the loops' points, so that a cylinder or a cone
+ * meshes as an exactly developable polyhedron) when the speed across the rulings varies
+ * at most this much along each of them (more: a pole, as at a cone's tip). */
+#ifndef UST_TESS_RULED_RATIO
+#define UST_TESS_RULED_RATIO UST_R(2.0)
+#endif
+
 /* @@ UST_TESS_POINTS_MAX: most points of one face's triangulation. */
 #ifndef UST_TESS_POINTS_MAX
 #define UST_TESS_POINTS_MAX 16000000u

@@ -271,6 +271,22 @@ static ust_status map_orient(const ust_face *f, usti_tess_map *mp, uint32_t ku, 
      * |S_u| as constant along v (variation ru). A clear margin keeps near ties as they
      * were. */
     mp->swap = tu > 0 && tv > 0 && ru * UST_R(1.5) < rv;
+    /* A ruled face (degree 1 in one direction, one span) with the other direction curved
+     * and its speed nearly constant along the rulings (no pole): the rows run along the
+     * rulings, whatever the speeds say. */
+    mp->ruled = false;
+    if (tu > 0 && tv > 0) {
+        const ust_nurbs_surface *s = &f->surface;
+        if (s->degree_v == 1 && s->count_v == 2 && s->degree_u >= 2 &&
+            ru <= UST_TESS_RULED_RATIO) {
+            mp->swap = true;
+            mp->ruled = true;
+        } else if (s->degree_u == 1 && s->count_u == 2 && s->degree_v >= 2 &&
+                   rv <= UST_TESS_RULED_RATIO) {
+            mp->swap = false;
+            mp->ruled = true;
+        }
+    }
     return UST_OK;
 }
 
@@ -567,12 +583,11 @@ static ust_vec2 map_inv(const usti_tess_map *mp, ust_vec2 q)
     return map_ab(mp, r);
 }
 
-/* Row r of the interior points: y, v, the isoline's x at the samples (xr[ku]), the count
- * of intervals nc and their width dx. Returns the number of rows through *nr. */
-static void row_setup(const usti_tess_map *mp, uint32_t r, uint32_t nr, ust_real *y,
-                      ust_real *v, ust_real *xr, uint32_t *nc, ust_real *dx)
+/* The row of the map at height yy: the isoline's x at the samples (xr[ku]), its b (*v),
+ * and, for points spaced at most `step`, the count of intervals nc and their width dx. */
+static void row_at(const usti_tess_map *mp, ust_real yy, ust_real step, ust_real *v,
+                   ust_real *xr, uint32_t *nc, ust_real *dx)
 {
-    ust_real ly = mp->yt[mp->kv - 1], yy = nr == 0 ? 0 : ly * ((ust_real)r / (ust_real)nr);
     uint32_t j = find_cell(mp->yt, mp->kv, yy), i;
     ust_real b = (yy - mp->yt[j]) / (mp->yt[j + 1] - mp->yt[j]), len, cnt;
     const ust_real *r0 = mp->xt + (size_t)j * mp->ku, *r1 = r0 + mp->ku;
@@ -580,12 +595,20 @@ static void row_setup(const usti_tess_map *mp, uint32_t r, uint32_t nr, ust_real
     for (i = 0; i < mp->ku; i++) {
         xr[i] = r0[i] + b * (r1[i] - r0[i]);
     }
-    *y = yy;
     *v = mp->vs[j] + b * (mp->vs[j + 1] - mp->vs[j]);
     len = xr[mp->ku - 1] - xr[0];
-    cnt = len / mp->h + UST_R(0.5);
+    cnt = len / step + UST_R(0.5);
     *nc = cnt < 1 ? 1u : (cnt > (ust_real)UST_TESS_POINTS_MAX ? UST_TESS_POINTS_MAX : (uint32_t)cnt);
     *dx = len / (ust_real)*nc;
+}
+
+/* Row r of nr + 1 rows of the lattice: y, v, xr, nc and dx as row_at gives them. */
+static void row_setup(const usti_tess_map *mp, uint32_t r, uint32_t nr, ust_real *y,
+                      ust_real *v, ust_real *xr, uint32_t *nc, ust_real *dx)
+{
+    ust_real ly = mp->yt[mp->kv - 1], yy = nr == 0 ? 0 : ly * ((ust_real)r / (ust_real)nr);
+    *y = yy;
+    row_at(mp, yy, mp->h, v, xr, nc, dx);
 }
 
 static uint32_t row_count(const usti_tess_map *mp)
@@ -806,19 +829,154 @@ static ust_status add_vertex(build *b, ust_vec2 uv, ust_vec3 x, uint32_t start, 
     return UST_OK;
 }
 
+/* A row of a ruled face: its height in the map and its b (a ruling). */
+typedef struct ruled_row {
+    ust_real y, b;
+} ruled_row;
+
+/* Sifts a[r] down the heap a[0..n-1] (largest y on top). */
+static void rows_sift(ruled_row *a, uint32_t r, uint32_t n)
+{
+    for (;;) {
+        uint32_t c = 2 * r + 1;
+        ruled_row t;
+        if (c >= n) {
+            return;
+        }
+        if (c + 1 < n && a[c + 1].y > a[c].y) {
+            c++;
+        }
+        if (!(a[c].y > a[r].y)) {
+            return;
+        }
+        t = a[c];
+        a[c] = a[r];
+        a[r] = t;
+        r = c;
+    }
+}
+
+/* Sorts a[0..n-1] by increasing y (heap sort). */
+static void rows_sort(ruled_row *a, uint32_t n)
+{
+    uint32_t i;
+    for (i = n / 2; i-- > 0;) {
+        rows_sift(a, i, n);
+    }
+    for (i = n; i > 1; i--) {
+        ruled_row t = a[0];
+        a[0] = a[i - 1];
+        a[i - 1] = t;
+        rows_sift(a, 0, i - 1);
+    }
+}
+
+/* The rows of a ruled face (mp->ruled): on the rulings through the loops' points (b of
+ * every loop point, those closer than 0.45 h to the previous one dropped, gaps wider than
+ * 1.6 h divided evenly), so that the triangles between two rows lie between two rulings
+ * (on a cylinder or cone: in one plane) and the loops' points along the curved sides are
+ * the rows' ends. Returns the rows in *rows and their count in *nrow; 0 rows when the
+ * rows' points would exceed `bound` (the lattice's rows are then used). */
+static ust_status ruled_rows(const usti_tess_map *mp, const usti_tess_loops *lp,
+                             const ust_vec2 *P, uint32_t bound, ruled_row **rows,
+                             uint32_t *nrow, ust_arena *scratch)
+{
+    uint32_t nl = lp->start[lp->count], i, n = 0, cap, total = 0;
+    ust_real h = mp->h, xr[UST_TESS_SAMPLES_MAX];
+    ruled_row *a, *r;
+    *nrow = 0;
+    cap = nl + 2 * row_count(mp) + 4;
+    a = UST_NEW(scratch, ruled_row, nl);
+    r = UST_NEW(scratch, ruled_row, cap);
+    if (a == NULL || r == NULL) {
+        return UST_ENOMEM;
+    }
+    for (i = 0; i < nl; i++) {
+        a[i].y = P[i].y;
+        a[i].b = map_ab(mp, lp->uv[i]).y;
+    }
+    rows_sort(a, nl);
+    for (i = 0; i < nl; i++) {
+        ust_real gap = n > 0 ? a[i].y - r[n - 1].y : h;
+        if (gap < UST_R(0.45) * h) {
+            continue;
+        }
+        if (gap > UST_R(1.6) * h) {
+            uint32_t k, parts = (uint32_t)(gap / h + UST_R(0.5));
+            for (k = 1; k < parts && n + 1 < cap; k++) {
+                ust_vec2 q, ab;
+                q.x = 0;
+                q.y = r[n - 1].y + gap * ((ust_real)k / (ust_real)parts);
+                ab = map_ab(mp, map_inv(mp, q));
+                r[n].y = q.y;
+                r[n].b = ab.y;
+                n++;
+            }
+        }
+        if (n + 1 >= cap) {
+            return UST_OK; /* not expected: the lattice */
+        }
+        r[n++] = a[i];
+    }
+    for (i = 0; i < n; i++) {
+        ust_real v, dx, g = h;
+        uint32_t nc;
+        if (i > 0) {
+            g = usti_min(g, r[i].y - r[i - 1].y);
+        }
+        if (i + 1 < n) {
+            g = usti_min(g, r[i + 1].y - r[i].y);
+        }
+        row_at(mp, r[i].y, usti_min(h, UST_R(1.5) * g), &v, xr, &nc, &dx);
+        total += nc + 1;
+        if (total > bound) {
+            return UST_OK;
+        }
+    }
+    *rows = r;
+    *nrow = n;
+    return UST_OK;
+}
+
 /* Interior points of every row, filtered by the loops (parity) and the margin. */
 static ust_status interior(build *b, const usti_tess_loops *lp, const ust_vec2 *P,
                            ust_arena *scratch)
 {
     const usti_tess_map *mp = b->mp;
     ust_real xr[UST_TESS_SAMPLES_MAX], y, v, dx, m = MARGIN * mp->h;
-    uint32_t nr = row_count(mp), r, nc, k, i;
+    uint32_t nr = row_count(mp), r, nc, k, i, nrr = 0;
+    ruled_row *rr = NULL;
+    ust_arena_mark m0 = ust_arena_save(scratch);
+    if (mp->ruled) {
+        ust_status st = ruled_rows(mp, lp, P, usti_tess_interior_bound(mp), &rr, &nrr,
+                                   scratch);
+        if (st != UST_OK) {
+            ust_arena_restore(scratch, m0);
+            return st;
+        }
+        if (nrr > 0) {
+            nr = nrr - 1;
+        }
+    }
     for (r = 0; r <= nr; r++) {
         ust_arena_mark mk = ust_arena_save(scratch);
         int *par, *exc;
         uint32_t c, si = 0, last;
         ust_real base;
-        row_setup(mp, r, nr, &y, &v, xr, &nc, &dx);
+        if (nrr > 0) {
+            ust_real g = mp->h;
+            if (r > 0) {
+                g = usti_min(g, rr[r].y - rr[r - 1].y);
+            }
+            if (r + 1 < nrr) {
+                g = usti_min(g, rr[r + 1].y - rr[r].y);
+            }
+            y = rr[r].y;
+            row_at(mp, y, usti_min(mp->h, UST_R(1.5) * g), &v, xr, &nc, &dx);
+            v = rr[r].b; /* the ruling itself, not its rounded inverse */
+        } else {
+            row_setup(mp, r, nr, &y, &v, xr, &nc, &dx);
+        }
         base = xr[0] + ((r & 1u) ? UST_R(0.5) * dx : UST_R(0.0));
         last = (r & 1u) ? nc - 1 : nc;
         par = (int *)ust_arena_calloc(scratch, (size_t)nc + 3, sizeof(int));
@@ -838,7 +996,11 @@ static ust_status interior(build *b, const usti_tess_loops *lp, const ust_vec2 *
                     long kc = t < 0 ? 0 : (t > (ust_real)nc ? (long)nc + 1 : (long)usti_floor(t) + 1);
                     par[kc] ^= 1;
                 }
-                if (ylo - m < y && yhi + m > y) {
+                if (nrr > 0 && pp.y == qq.y && pp.y != y) {
+                    /* A ruled face's loop segment along another row (a ruling): the rows
+                     * next to it keep their points, so that every triangle lies between
+                     * two rulings. */
+                } else if (ylo - m < y && yhi + m > y) {
                     /* The segment's capsule of radius m cut by the row: one interval. */
                     ust_real lo = UST_REAL_MAX, hi = -UST_REAL_MAX, dyp = y - pp.y, dyq = y - qq.y;
                     ust_real ex = qq.x - pp.x, ey = qq.y - pp.y, l2 = ex * ex + ey * ey;
@@ -933,6 +1095,7 @@ static ust_status interior(build *b, const usti_tess_loops *lp, const ust_vec2 *
         }
         ust_arena_restore(scratch, mk);
     }
+    ust_arena_restore(scratch, m0);
     return UST_OK;
 }
 

@@ -22,6 +22,10 @@ typedef struct usti_tess_map {
     ust_real ang;      /* angle bound, radians (0: none) */
     bool swap;         /* the map's parameters (a, b) are (v, u): rows run along v (the
                           tables' "u" samples us are then v's); else (a, b) = (u, v) */
+    bool ruled;        /* the a-isolines are straight (degree 1, one span: rulings of a
+                          cylinder, cone or other ruled surface) and the speed along b
+                          varies at most UST_TESS_RULED_RATIO along them (no pole): the
+                          interior rows lie on rulings through the loops' points */
 } usti_tess_map;
 
 /* Loop points of a face, loop after loop: loop k is points start[k] .. start[k+1]-1
