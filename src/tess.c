@@ -806,6 +806,8 @@ typedef struct build {
     ust_vec3 *x;  /* per cdt vertex */
     float *terr;  /* per cdt triangle: its last measured chordal error */
     bool incremental; /* measure only triangles changed by the last insertions */
+    bool on_rulings;  /* the interior rows are a ruled face's rulings (no quality points,
+                         which would leave the rulings) */
     ust_real maxerr;
 } build;
 
@@ -956,6 +958,7 @@ static ust_status interior(build *b, const usti_tess_loops *lp, const ust_vec2 *
         }
         if (nrr > 0) {
             nr = nrr - 1;
+            b->on_rulings = true;
         }
     }
     for (r = 0; r <= nr; r++) {
@@ -1483,6 +1486,9 @@ ust_status usti_tess_build(const ust_face *f, uint32_t face_id, const usti_tess_
     /* Inside the loops, flip to the surface's own Delaunay criterion. */
     b.c.x3 = b.x;
     usti_cdt_delaunay(&b.c);
+    if (b.on_rulings) {
+        quality_passes = 0;
+    }
     /* Chordal refinement (required) and quality refinement (while there is room). */
     for (pass = 0;; pass++) {
         uint32_t nc, nq = 0, room = budget - refined;

@@ -231,28 +231,30 @@ typedef struct wsheet {
     /* What ust_develop_mesh achieves (double and float builds), asserted with a margin:
      * the largest equivalent strain and the largest error of a segment's developed
      * length (mm). Issue 15's targets are 1e-3 and 0.05 mm (SHEET_EQ_MAX, SHEET_LEN_TOL).
-     * From the conformal start every length is within 0.011 mm; the strain stays at
-     * 1.7e-3 to 3.4e-3, the order of the mid-surface meshes' own angle defect (up to
-     * 3e-3 rad per vertex, SHEET_DEFECT_MAX: the polyhedral bends are not exactly
-     * developable, and the per-triangle areas are kept exact). From Floater's ellipse
-     * the minimisation stopped at its Newton cap at 0.086 to 0.81 and up to 11 mm. */
+     * The bends are meshed in rows on their rulings (ust_tess.h, UST_TESS_RULED_RATIO):
+     * the mid surface is an exactly developable polyhedron (angle defect 1e-14 rad on the
+     * L, U and hat; 3.9e-4 on the bracket with a hole, whose 60 degree bend keeps the
+     * lattice: its rows on the rulings would exceed the interior bound) and the strain
+     * stays at 2.6e-7, 4.0e-7, 1.1e-5 and 3.4e-4 (double build; 6e-5 to 5.1e-4 in the
+     * float build, asserted at issue 15's 1e-3); before, with a lattice
+     * across the bends, 1.9e-3 to 3.4e-3 at an angle defect of 2.1e-3 to 3.1e-3 rad. */
     double eq_now, len_now;
 } wsheet;
 
 static const wsheet sheets[4] = {
-    {"fixtures/iges/sheet_l.igs", 2, 3, 30, 0, 3, {{50, 0}, {0, PI / 2}, {40, 0}}, 3e-3, 0.05},
+    {"fixtures/iges/sheet_l.igs", 2, 3, 30, 0, 3, {{50, 0}, {0, PI / 2}, {40, 0}}, 1e-4, 0.05},
     {"fixtures/iges/sheet_u.igs", 1.5, 4, 30, 0, 5,
-     {{30, 0}, {0, PI / 2}, {60, 0}, {0, PI / 2}, {30, 0}}, 3e-3, 0.05},
+     {{30, 0}, {0, PI / 2}, {60, 0}, {0, PI / 2}, {30, 0}}, 1e-4, 0.05},
     {"fixtures/iges/sheet_hat.igs", 1, 2, 20, 0, 9,
      {{20, 0}, {0, -PI / 2}, {25, 0}, {0, PI / 2}, {40, 0}, {0, PI / 2}, {25, 0},
-      {0, -PI / 2}, {20, 0}}, 5e-3, 0.05},
-    {"fixtures/iges/sheet_hole.igs", 2, 2.5, 30, 6, 3, {{60, 0}, {0, PI / 3}, {35, 0}}, 4e-3,
+      {0, -PI / 2}, {20, 0}}, 2e-4, 0.05},
+    {"fixtures/iges/sheet_hole.igs", 2, 2.5, 30, 6, 3, {{60, 0}, {0, PI / 3}, {35, 0}}, 1e-3,
      0.05}};
 
 /* Targets of issue 15 for the sheet solids. */
 #ifdef UST_REAL_FLOAT
 #define SHEET_AREA_REL 2e-4
-#define SHEET_EQ_MAX 2e-3
+#define SHEET_EQ_MAX 1e-3
 #define SHEET_LEN_TOL 0.05
 #else
 #define SHEET_AREA_REL 1e-4 /* 0.01 % */
@@ -267,10 +269,11 @@ static const wsheet sheets[4] = {
 #define JTOL 1e-6
 #endif
 /* Largest angle defect (rad) at an interior vertex of a mid surface. The bends' vertices lie
- * on the cylinder but not in rows along its generators, so the polyhedral mesh is not
- * exactly developable: 2.1e-3 to 3.1e-3 rad measured at WP_ANGLE 8 (the order of the
- * strain an exact development of the mesh would keep in the bends). */
-#define SHEET_DEFECT_MAX 5e-3
+ * on rulings of the cylinder, in rows through the loops' points, so that the triangles of a
+ * bend lie in planes between two rulings: 1e-14 rad measured at WP_ANGLE 8 on the L, U and
+ * hat, 3.9e-4 on the bracket with a hole (a lattice on its bend; 2.1e-3 to 3.1e-3 rad with
+ * the lattice on every bend). */
+#define SHEET_DEFECT_MAX 1e-3
 
 /* Normal turn per triangle edge of the tessellation (degrees): the bends' polyhedral area
  * deficit is about (0.8 angle)^2 / 24 of their area (8 degrees: 8e-4 of the bends, 1e-4
@@ -426,7 +429,12 @@ static void check_sheet(ustt *t, const wsheet *p, double k)
             CHECK_NEAR(seg_err[j], 0, p->len_now);
         }
         CHECK_NEAR(sg * total, flat, p->len_now);
+#ifdef UST_REAL_FLOAT
+        CHECK(s.eq_max <= SHEET_EQ_MAX); /* float: 4.1e-5 to 5.1e-4 measured */
+#else
         CHECK(s.eq_max <= p->eq_now);
+#endif
+        CHECK(s.eq_max <= SHEET_EQ_MAX); /* issue 15's target */
         if (s.eq_max > SHEET_EQ_MAX || worst > SHEET_LEN_TOL || worst < -SHEET_LEN_TOL) {
             WP_SAY("    issue 15 targets not met by the development: equivalent strain "
                         "%.3g (target %g), segment length %+.3g mm (target %g)\n",
