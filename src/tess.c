@@ -630,6 +630,14 @@ uint32_t usti_tess_interior_bound(const usti_tess_map *mp)
             return UST_TESS_POINTS_MAX + 1u;
         }
     }
+    if (mp->ruled) {
+        /* Room for the rows on rulings (ruled_rows), which are closer than the
+         * lattice's where the loops' points are; more falls back to the lattice. */
+        total *= 2;
+        if (total > UST_TESS_POINTS_MAX) {
+            return UST_TESS_POINTS_MAX + 1u;
+        }
+    }
     return (uint32_t)total;
 }
 
@@ -900,7 +908,7 @@ static ust_status ruled_rows(const usti_tess_map *mp, const usti_tess_loops *lp,
     rows_sort(a, nl);
     for (i = 0; i < nl; i++) {
         ust_real gap = n > 0 ? a[i].y - r[n - 1].y : h;
-        if (gap < UST_R(0.45) * h) {
+        if (gap < UST_R(0.3) * h) {
             continue;
         }
         if (gap > UST_R(1.6) * h) {
@@ -921,15 +929,9 @@ static ust_status ruled_rows(const usti_tess_map *mp, const usti_tess_loops *lp,
         r[n++] = a[i];
     }
     for (i = 0; i < n; i++) {
-        ust_real v, dx, g = h;
+        ust_real v, dx;
         uint32_t nc;
-        if (i > 0) {
-            g = usti_min(g, r[i].y - r[i - 1].y);
-        }
-        if (i + 1 < n) {
-            g = usti_min(g, r[i + 1].y - r[i].y);
-        }
-        row_at(mp, r[i].y, usti_min(h, UST_R(1.5) * g), &v, xr, &nc, &dx);
+        row_at(mp, r[i].y, h, &v, xr, &nc, &dx);
         total += nc + 1;
         if (total > bound) {
             return UST_OK;
@@ -967,21 +969,19 @@ static ust_status interior(build *b, const usti_tess_loops *lp, const ust_vec2 *
         uint32_t c, si = 0, last;
         ust_real base;
         if (nrr > 0) {
-            ust_real g = mp->h;
-            if (r > 0) {
-                g = usti_min(g, rr[r].y - rr[r - 1].y);
-            }
-            if (r + 1 < nrr) {
-                g = usti_min(g, rr[r + 1].y - rr[r].y);
-            }
+            /* Not staggered: the points of neighbouring rows at the same x (on a
+             * cylinder or cone), so a Delaunay edge never skips a row (of the two
+             * points of the row between, one is inside any circle through it) */
             y = rr[r].y;
-            row_at(mp, y, usti_min(mp->h, UST_R(1.5) * g), &v, xr, &nc, &dx);
+            row_at(mp, y, mp->h, &v, xr, &nc, &dx);
             v = rr[r].b; /* the ruling itself, not its rounded inverse */
+            base = xr[0];
+            last = nc;
         } else {
             row_setup(mp, r, nr, &y, &v, xr, &nc, &dx);
+            base = xr[0] + ((r & 1u) ? UST_R(0.5) * dx : UST_R(0.0));
+            last = (r & 1u) ? nc - 1 : nc;
         }
-        base = xr[0] + ((r & 1u) ? UST_R(0.5) * dx : UST_R(0.0));
-        last = (r & 1u) ? nc - 1 : nc;
         par = (int *)ust_arena_calloc(scratch, (size_t)nc + 3, sizeof(int));
         exc = (int *)ust_arena_calloc(scratch, (size_t)nc + 3, sizeof(int));
         if (par == NULL || exc == NULL) {
@@ -1484,10 +1484,12 @@ ust_status usti_tess_build(const ust_face *f, uint32_t face_id, const usti_tess_
         goto fail;
     }
     /* Inside the loops, flip to the surface's own Delaunay criterion. */
-    b.c.x3 = b.x;
-    usti_cdt_delaunay(&b.c);
     if (b.on_rulings) {
+        /* Rows on rulings: a flip across a ruling would join three of them. */
         quality_passes = 0;
+    } else {
+        b.c.x3 = b.x;
+        usti_cdt_delaunay(&b.c);
     }
     /* Chordal refinement (required) and quality refinement (while there is room). */
     for (pass = 0;; pass++) {

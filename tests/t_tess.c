@@ -110,7 +110,9 @@ void test_tess_cylinder_with_hole(ustt *t)
     ustt_tface tf;
     double exact;
     CHECK_OK(ustt_face_cylinder(&t->out, 30.0, 50.0, 0.75 * PI, 1, &tf, &exact));
-    run_face(t, "cylinder, hole", &tf.face, exact, 0, 15.0);
+    /* Rows on the rulings through the loops' points (as close as 0.3 h next to the
+     * hole's corners): 13 degrees there (20 with the lattice). */
+    run_face(t, "cylinder, hole", &tf.face, exact, 0, 12.0);
 }
 
 void test_tess_cone(ustt *t)
@@ -292,5 +294,88 @@ void test_tess_errors(ustt *t)
         CHECK_ST(ust_tess_face(&tf.face, 0, NULL, &m, NULL, &small, &t->scratch, &d),
                  UST_ENOMEM);
         CHECK(small.used == 0 && t->scratch.used == 0);
+    }
+}
+
+/* Largest |2 pi - sum of the triangle angles| at a vertex of m inside the domain [0, 1]^2
+ * (the boundary vertices, by their (u, v), not counted); -1 without scratch. */
+static double ruled_defect(const ust_mesh *m, ust_arena *scratch)
+{
+    ust_arena_mark mk = ust_arena_save(scratch);
+    double *sum = UST_NEW(scratch, double, m->vertex_count), worst = 0;
+    uint32_t v, tr, i;
+    if (sum == NULL) {
+        return -1;
+    }
+    for (v = 0; v < m->vertex_count; v++) {
+        sum[v] = 0;
+    }
+    for (tr = 0; tr < m->triangle_count; tr++) {
+        const uint32_t *q = &m->tri[3 * (size_t)tr];
+        for (i = 0; i < 3; i++) {
+            ust_vec3 a = m->pos[q[i]], b = m->pos[q[(i + 1) % 3]], c = m->pos[q[(i + 2) % 3]];
+            double ux = (double)b.x - (double)a.x, uy = (double)b.y - (double)a.y;
+            double uz = (double)b.z - (double)a.z, wx = (double)c.x - (double)a.x;
+            double wy = (double)c.y - (double)a.y, wz = (double)c.z - (double)a.z;
+            double cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
+            sum[q[i]] += ust_port_atan2(ust_port_sqrt(cx * cx + cy * cy + cz * cz),
+                                        ux * wx + uy * wy + uz * wz);
+        }
+    }
+    for (v = 0; v < m->vertex_count; v++) {
+        double u = (double)m->uv[v].x, w = (double)m->uv[v].y, d = 2 * PI - sum[v];
+        if (u < 1e-6 || u > 1 - 1e-6 || w < 1e-6 || w > 1 - 1e-6) {
+            continue;
+        }
+        d = d < 0 ? -d : d;
+        worst = d > worst ? d : worst;
+    }
+    ust_arena_restore(scratch, mk);
+    return worst;
+}
+
+/* Ruled faces mesh in rows on their rulings through the loops' points (ust_tess.h,
+ * UST_TESS_RULED_RATIO): every triangle lies between two rulings, in one plane on a
+ * cylinder or a cone, so the mesh is an exactly developable polyhedron (a lattice across
+ * the rulings left 2e-3 rad per vertex on sheet-metal bends). */
+void test_tess_ruled_developable(ustt *t)
+{
+    static const double r1[2] = {30.0, 45.0};
+    int k;
+    for (k = 0; k < 2; k++) {
+        ustt_tface tf;
+        double exact, defect, rel;
+        ust_mesh m;
+        ust_tess_stats st;
+        ust_diag d;
+        size_t ob = 0, sb = 0;
+        ust_arena_mark mo = ust_arena_save(&t->out);
+        if (k == 0) {
+            CHECK_OK(ustt_face_cylinder(&t->out, 30.0, 50.0, 0.75 * PI, 0, &tf, &exact));
+        } else {
+            CHECK_OK(ustt_face_cone(&t->out, 30.0, r1[k], 50.0, PI, &tf, &exact));
+        }
+        CHECK_OK(ust_tess_face_size(&tf.face, NULL, &ob, &sb, &t->scratch, &d));
+        if (ob > ust_arena_remaining(&t->out) || sb > ust_arena_remaining(&t->scratch)) {
+            SKIP("arena too small for the face");
+        }
+        CHECK_OK(ust_tess_face(&tf.face, 1, NULL, &m, &st, &t->out, &t->scratch, &d));
+        defect = ruled_defect(&m, &t->scratch);
+        rel = st.area_mm2 / exact - 1.0;
+        if (ustt_verbose()) {
+            ustt_printf("  %s: %u tri, area rel %+.2e, min angle %.1f deg, angle defect %.3g rad\n",
+                        k == 0 ? "cylinder" : "cone 30..45", (unsigned)st.triangles, rel,
+                        st.min_angle_deg, defect);
+        }
+        CHECK(defect >= 0);
+#ifdef UST_REAL_FLOAT
+        CHECK(defect < 1e-3);
+#else
+        CHECK(defect < 1e-9);
+#endif
+        CHECK(rel < AREA_REL && rel > -AREA_REL);
+        CHECK(st.max_chord_error_mm <= UST_TESS_TOL_DEFAULT * 1.0001);
+        CHECK(st.min_angle_deg >= 15.0);
+        ust_arena_restore(&t->out, mo);
     }
 }

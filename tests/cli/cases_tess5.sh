@@ -1,0 +1,18 @@
+# CLI cases of the tessellation of ruled faces in rows on their rulings (helper tess5): the
+# generated sheet solids' bends mesh as developable polyhedra, so the mid surface develops
+# with (near) zero strain. Sourced by tests/cli/run.sh.
+# SPDX-License-Identifier: MIT
+
+if want tess5; then
+    # Before the rows on rulings: 2.6e-4 (L) and 2.8e-4 (hole); now 6.5e-5 and 2.9e-5.
+    begin "tess5: the L bracket's mid surface develops with strain below 1.5e-4"
+    ust strain fixtures/iges/sheet_l.igs --json --quiet
+    rc_is 0 && json_ok "$T/out" 'equivalent.max<1.5e-4' 'major.max<1.5e-4' 'minor.min>-1.5e-4'
+    begin "tess5: the bracket with a hole develops with strain below 1.5e-4"
+    ust strain fixtures/iges/sheet_hole.igs --json --quiet
+    rc_is 0 && json_ok "$T/out" 'equivalent.max<1.5e-4'
+    begin "tess5: the L bracket stitches into one closed sheet solid"
+    ust mesh fixtures/iges/sheet_l.igs --json --quiet
+    rc_is 0 && json_ok "$T/out" components=1 non_manifold_edges=0 gaps=0 boundary_loops=0 \
+        'max_chord_error_mm<0.050001'
+fi
