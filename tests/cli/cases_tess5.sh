@@ -4,13 +4,13 @@
 # SPDX-License-Identifier: MIT
 
 if want tess5; then
-    # Before the rows on rulings: 2.6e-4 (L) and 2.8e-4 (hole); now 6.5e-5 and 2.9e-5.
-    begin "tess5: the L bracket's mid surface develops with strain below 1.5e-4"
+    # Before the rows on rulings: 2.6e-4 (L) and 2.8e-4 (hole); now 8.6e-7 and 1.1e-6.
+    begin "tess5: the L bracket's mid surface develops with strain below 1e-5"
     ust strain fixtures/iges/sheet_l.igs --json --quiet
-    rc_is 0 && json_ok "$T/out" 'equivalent.max<1.5e-4' 'major.max<1.5e-4' 'minor.min>-1.5e-4'
-    begin "tess5: the bracket with a hole develops with strain below 1.5e-4"
+    rc_is 0 && json_ok "$T/out" 'equivalent.max<1e-5' 'major.max<1e-5' 'minor.min>-1e-5'
+    begin "tess5: the bracket with a hole develops with strain below 1e-5"
     ust strain fixtures/iges/sheet_hole.igs --json --quiet
-    rc_is 0 && json_ok "$T/out" 'equivalent.max<1.5e-4'
+    rc_is 0 && json_ok "$T/out" 'equivalent.max<1e-5'
     begin "tess5: the L bracket stitches into one closed sheet solid"
     ust mesh fixtures/iges/sheet_l.igs --json --quiet
     rc_is 0 && json_ok "$T/out" components=1 non_manifold_edges=0 gaps=0 boundary_loops=0 \
