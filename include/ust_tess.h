@@ -17,7 +17,10 @@
  *      the spacing h and its sagitta within the chordal tolerance and the angle bound;
  *      interior points in rows of y spaced h, each row spaced h in x (so triangles are
  *      isotropic in 3D), kept where they lie inside the loops and at least 0.55 h from
- *      every loop segment;
+ *      every loop segment; on a ruled face (UST_TESS_RULED_RATIO) the rows lie on the
+ *      rulings through the loops' points instead, not staggered, so every triangle lies
+ *      between two rulings (in one plane on a cylinder or cone: an exactly developable
+ *      polyhedron), with no quality points and no 3D flips;
  *   3. a constrained Delaunay triangulation of those points in (x, y) with every loop
  *      segment as a constraint (Lawson's incremental flips, Sloan's constraint recovery):
  *      every topological decision (point location, crossings, convexity) uses the exact
