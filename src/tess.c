@@ -882,11 +882,12 @@ static void rows_sort(ruled_row *a, uint32_t n)
 }
 
 /* The rows of a ruled face (mp->ruled): on the rulings through the loops' points (b of
- * every loop point, those closer than 0.45 h to the previous one dropped, gaps wider than
+ * every loop point, those closer than 0.3 h to the previous one dropped, gaps wider than
  * 1.6 h divided evenly), so that the triangles between two rows lie between two rulings
  * (on a cylinder or cone: in one plane) and the loops' points along the curved sides are
  * the rows' ends. Returns the rows in *rows and their count in *nrow; 0 rows when the
- * rows' points would exceed `bound` (the lattice's rows are then used). */
+ * rows' points (spaced h, not staggered) would exceed `bound` (the lattice's rows are
+ * then used). */
 static ust_status ruled_rows(const usti_tess_map *mp, const usti_tess_loops *lp,
                              const ust_vec2 *P, uint32_t bound, ruled_row **rows,
                              uint32_t *nrow, ust_arena *scratch)

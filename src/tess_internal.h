@@ -55,7 +55,8 @@ ust_status usti_tess_loops_refine(const ust_face *f, const usti_tess_map *mp,
                                   usti_tess_loops *lp, uint32_t extra, ust_arena *a,
                                   ust_diag *diag);
 
-/* Upper bound of the interior points of the map (rows times row lengths). */
+/* Upper bound of the interior points of the map (rows times row lengths; twice that on
+ * a ruled face, whose rows on rulings may be closer). */
 uint32_t usti_tess_interior_bound(const usti_tess_map *mp);
 
 /* Tessellates with the given loops (used as they are). If loop_vertex is not NULL it

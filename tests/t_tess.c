@@ -303,25 +303,11 @@ static double ruled_defect(const ust_mesh *m, ust_arena *scratch)
 {
     ust_arena_mark mk = ust_arena_save(scratch);
     double *sum = UST_NEW(scratch, double, m->vertex_count), worst = 0;
-    uint32_t v, tr, i;
+    uint32_t v;
     if (sum == NULL) {
         return -1;
     }
-    for (v = 0; v < m->vertex_count; v++) {
-        sum[v] = 0;
-    }
-    for (tr = 0; tr < m->triangle_count; tr++) {
-        const uint32_t *q = &m->tri[3 * (size_t)tr];
-        for (i = 0; i < 3; i++) {
-            ust_vec3 a = m->pos[q[i]], b = m->pos[q[(i + 1) % 3]], c = m->pos[q[(i + 2) % 3]];
-            double ux = (double)b.x - (double)a.x, uy = (double)b.y - (double)a.y;
-            double uz = (double)b.z - (double)a.z, wx = (double)c.x - (double)a.x;
-            double wy = (double)c.y - (double)a.y, wz = (double)c.z - (double)a.z;
-            double cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
-            sum[q[i]] += ust_port_atan2(ust_port_sqrt(cx * cx + cy * cy + cz * cz),
-                                        ux * wx + uy * wy + uz * wz);
-        }
-    }
+    ustt_angle_sums(m, sum);
     for (v = 0; v < m->vertex_count; v++) {
         double u = (double)m->uv[v].x, w = (double)m->uv[v].y, d = 2 * PI - sum[v];
         if (u < 1e-6 || u > 1 - 1e-6 || w < 1e-6 || w > 1 - 1e-6) {

@@ -321,3 +321,23 @@ ust_status ustt_face_bumpy(ust_arena *out, ustt_tface *tf)
     ustt_face_init(tf, &s, 1, UST_FACE_NURBS);
     return ust_nurbs_validate(&s, NULL);
 }
+
+void ustt_angle_sums(const ust_mesh *m, double *sum)
+{
+    uint32_t v, tr, i;
+    for (v = 0; v < m->vertex_count; v++) {
+        sum[v] = 0;
+    }
+    for (tr = 0; tr < m->triangle_count; tr++) {
+        const uint32_t *q = &m->tri[3 * (size_t)tr];
+        for (i = 0; i < 3; i++) {
+            ust_vec3 a = m->pos[q[i]], b = m->pos[q[(i + 1) % 3]], c = m->pos[q[(i + 2) % 3]];
+            double ux = (double)b.x - (double)a.x, uy = (double)b.y - (double)a.y;
+            double uz = (double)b.z - (double)a.z, wx = (double)c.x - (double)a.x;
+            double wy = (double)c.y - (double)a.y, wz = (double)c.z - (double)a.z;
+            double cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
+            sum[q[i]] += ust_port_atan2(ust_port_sqrt(cx * cx + cy * cy + cz * cz),
+                                        ux * wx + uy * wy + uz * wz);
+        }
+    }
+}

@@ -75,6 +75,11 @@ ust_status ustt_face_torus(ust_arena *out, double rc, double a, double psi0, dou
 /* A doubly curved bicubic with a parametrisation whose speed varies about 1000x in u. */
 ust_status ustt_face_bumpy(ust_arena *out, ustt_tface *tf);
 
+/* Sums of the triangle angles at every vertex of m into sum[0..vertex_count-1] (2 pi
+ * minus it is a vertex's angle defect: 0 inside a developable mesh; vertices of no
+ * triangle: 0). */
+void ustt_angle_sums(const ust_mesh *m, double *sum);
+
 /* Sets the common fields of a usable face around s with the loops of tf. */
 void ustt_face_init(ustt_tface *tf, const ust_nurbs_surface *s, uint32_t loops,
                     ust_face_kind kind);

@@ -6,6 +6,7 @@
  * SPDX-License-Identifier: MIT
  */
 #include "test.h"
+#include "t_tess_faces.h"
 
 /* A step of the pipeline failed: say which and how. */
 #define WP_FAIL(st, what)                                                                 \
@@ -183,25 +184,11 @@ static double angle_defect(const wpart *w, ust_arena *scratch)
     const ust_mesh *m = w->m;
     ust_arena_mark mk = ust_arena_save(scratch);
     double *sum = UST_NEW(scratch, double, m->vertex_count), worst = 0;
-    uint32_t v, tr, i;
+    uint32_t v, i;
     if (sum == NULL) {
         return -1;
     }
-    for (v = 0; v < m->vertex_count; v++) {
-        sum[v] = 0;
-    }
-    for (tr = 0; tr < m->triangle_count; tr++) {
-        const uint32_t *q = &m->tri[3 * (size_t)tr];
-        for (i = 0; i < 3; i++) {
-            ust_vec3 a = m->pos[q[i]], b = m->pos[q[(i + 1) % 3]], c = m->pos[q[(i + 2) % 3]];
-            double ux = (double)b.x - (double)a.x, uy = (double)b.y - (double)a.y;
-            double uz = (double)b.z - (double)a.z, wx = (double)c.x - (double)a.x;
-            double wy = (double)c.y - (double)a.y, wz = (double)c.z - (double)a.z;
-            double cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
-            sum[q[i]] += ust_port_atan2(ust_port_sqrt(cx * cx + cy * cy + cz * cz),
-                                        ux * wx + uy * wy + uz * wz);
-        }
-    }
+    ustt_angle_sums(m, sum);
     for (i = 0; i < w->b.loop_start[w->b.loop_count]; i++) {
         sum[w->b.loop_vertex[i]] = 2 * PI; /* boundary: not counted */
     }

@@ -16,3 +16,15 @@ if want tess5; then
     rc_is 0 && json_ok "$T/out" components=1 non_manifold_edges=0 gaps=0 boundary_loops=0 \
         'max_chord_error_mm<0.050001'
 fi
+
+if want tess5; then
+    # The default weld stays below half the shortest loop segment: at the 3-degree
+    # default the hat's 2 mm bends sample their loops finer than 0.05 mm near the
+    # corners, and two points of one loop were welded into one (0.28 before).
+    begin "tess5: the hat section develops with strain below 1e-4 at the defaults"
+    ust strain fixtures/iges/sheet_hat.igs --json --quiet
+    rc_is 0 && json_ok "$T/out" 'equivalent.max<1e-4'
+    begin "tess5: the hat section's outer skin is one closed sheet side"
+    ust mesh fixtures/iges/sheet_hat.igs --side outer --json --quiet
+    rc_is 0 && json_ok "$T/out" components=1 boundary_loops=1 gaps=0 non_manifold_edges=0
+fi
