@@ -327,8 +327,8 @@ ust_status ust_stitch_faces(const ust_face *faces, uint32_t count, const ust_tes
             goto fail_face;
         }
     }
-    /* The default weld (the tolerance) stays below half the shortest loop segment (down
-     * to a tenth of the tolerance; collapsed segments, as at poles, not counted): two
+    /* The default weld (the tolerance) stays below 0.45 of the shortest loop segment (down
+     * to half the tolerance; collapsed segments, as at poles, not counted): two
      * points of one loop within the weld of one point of another face would be welded
      * into one and fold the face (small bends at a fine angle bound sample their loops
      * at 0.05 mm and less). */
@@ -350,7 +350,7 @@ ust_status ust_stitch_faces(const ust_face *faces, uint32_t count, const ust_tes
                 }
             }
         }
-        weld = usti_max(usti_min(weld, UST_R(0.45) * shortest), UST_R(0.1) * weld);
+        weld = usti_max(usti_min(weld, UST_R(0.45) * shortest), UST_R(0.5) * weld);
     }
     /* 2. Conformity: every face's loop gets the loop points of other faces that lie on
      * its segments (within the weld), at their own 3D positions. */
