@@ -17,7 +17,10 @@
  *      the spacing h and its sagitta within the chordal tolerance and the angle bound;
  *      interior points in rows of y spaced h, each row spaced h in x (so triangles are
  *      isotropic in 3D), kept where they lie inside the loops and at least 0.55 h from
- *      every loop segment;
+ *      every loop segment; on a ruled face (UST_TESS_RULED_RATIO) the rows lie on the
+ *      rulings through the loops' points instead, not staggered, so every triangle lies
+ *      between two rulings (in one plane on a cylinder or cone: an exactly developable
+ *      polyhedron), with no quality points and no 3D flips;
  *   3. a constrained Delaunay triangulation of those points in (x, y) with every loop
  *      segment as a constraint (Lawson's incremental flips, Sloan's constraint recovery):
  *      every topological decision (point location, crossings, convexity) uses the exact
@@ -93,6 +96,14 @@ extern "C" {
 #define UST_TESS_CURV_SHARE UST_R(0.05)
 #endif
 
+/* @@ UST_TESS_RULED_RATIO: a face of degree 1 (one span) in one direction is tessellated
+ * in rows along its rulings (through the loops' points, so that a cylinder or a cone
+ * meshes as an exactly developable polyhedron) when the speed across the rulings varies
+ * at most this much along each of them (more: a pole, as at a cone's tip). */
+#ifndef UST_TESS_RULED_RATIO
+#define UST_TESS_RULED_RATIO UST_R(2.0)
+#endif
+
 /* @@ UST_TESS_POINTS_MAX: most points of one face's triangulation. */
 #ifndef UST_TESS_POINTS_MAX
 #define UST_TESS_POINTS_MAX 16000000u
@@ -106,7 +117,9 @@ typedef struct ust_tess_opts {
     ust_real edge;      /* target edge length, mm; 0: from the tolerance and angle */
     ust_real angle_deg; /* largest normal turn per edge, degrees; <= 0: no angle bound */
     ust_real weld;      /* stitching: loop points of different faces closer than this
-                           are one vertex, mm; <= 0: the tolerance */
+                           are one vertex, mm; <= 0: the tolerance, kept below 0.45 of
+                           the shortest loop segment (not below half the
+                           tolerance; see ust_stitch_faces) */
 } ust_tess_opts;
 
 /* Figures of a tessellation (and of a stitched mesh). */
@@ -192,7 +205,9 @@ UST_API ust_status ust_stitch_size(const ust_face *faces, uint32_t count,
                                    size_t *scratch_bytes, ust_arena *scratch, ust_diag *diag);
 
 /* Tessellates every usable face of faces[0..count-1] (face id = its index) and welds them
- * into one mesh: loop vertices of different faces within o->weld (default: the tolerance)
+ * into one mesh: loop vertices of different faces within o->weld (default: the tolerance,
+ * at most 0.45 of the faces' shortest loop segment, at least half the tolerance: a
+ * loop sampled finer than the weld would have two of its points welded into one)
  * become one vertex (the one of the lower face index keeps its face id and (u, v));
  * triangles made degenerate by the weld are dropped. Conformity comes from the loops:
  * faces whose shared boundaries are sampled at the same points (the same edge refined by

@@ -22,6 +22,10 @@ typedef struct usti_tess_map {
     ust_real ang;      /* angle bound, radians (0: none) */
     bool swap;         /* the map's parameters (a, b) are (v, u): rows run along v (the
                           tables' "u" samples us are then v's); else (a, b) = (u, v) */
+    bool ruled;        /* the a-isolines are straight (degree 1, one span: rulings of a
+                          cylinder, cone or other ruled surface) and the speed along b
+                          varies at most UST_TESS_RULED_RATIO along them (no pole): the
+                          interior rows lie on rulings through the loops' points */
 } usti_tess_map;
 
 /* Loop points of a face, loop after loop: loop k is points start[k] .. start[k+1]-1
@@ -51,7 +55,8 @@ ust_status usti_tess_loops_refine(const ust_face *f, const usti_tess_map *mp,
                                   usti_tess_loops *lp, uint32_t extra, ust_arena *a,
                                   ust_diag *diag);
 
-/* Upper bound of the interior points of the map (rows times row lengths). */
+/* Upper bound of the interior points of the map (rows times row lengths; twice that on
+ * a ruled face, whose rows on rulings may be closer). */
 uint32_t usti_tess_interior_bound(const usti_tess_map *mp);
 
 /* Tessellates with the given loops (used as they are). If loop_vertex is not NULL it

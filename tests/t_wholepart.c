@@ -6,6 +6,7 @@
  * SPDX-License-Identifier: MIT
  */
 #include "test.h"
+#include "t_tess_faces.h"
 
 /* A step of the pipeline failed: say which and how. */
 #define WP_FAIL(st, what)                                                                 \
@@ -183,25 +184,11 @@ static double angle_defect(const wpart *w, ust_arena *scratch)
     const ust_mesh *m = w->m;
     ust_arena_mark mk = ust_arena_save(scratch);
     double *sum = UST_NEW(scratch, double, m->vertex_count), worst = 0;
-    uint32_t v, tr, i;
+    uint32_t v, i;
     if (sum == NULL) {
         return -1;
     }
-    for (v = 0; v < m->vertex_count; v++) {
-        sum[v] = 0;
-    }
-    for (tr = 0; tr < m->triangle_count; tr++) {
-        const uint32_t *q = &m->tri[3 * (size_t)tr];
-        for (i = 0; i < 3; i++) {
-            ust_vec3 a = m->pos[q[i]], b = m->pos[q[(i + 1) % 3]], c = m->pos[q[(i + 2) % 3]];
-            double ux = (double)b.x - (double)a.x, uy = (double)b.y - (double)a.y;
-            double uz = (double)b.z - (double)a.z, wx = (double)c.x - (double)a.x;
-            double wy = (double)c.y - (double)a.y, wz = (double)c.z - (double)a.z;
-            double cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
-            sum[q[i]] += ust_port_atan2(ust_port_sqrt(cx * cx + cy * cy + cz * cz),
-                                        ux * wx + uy * wy + uz * wz);
-        }
-    }
+    ustt_angle_sums(m, sum);
     for (i = 0; i < w->b.loop_start[w->b.loop_count]; i++) {
         sum[w->b.loop_vertex[i]] = 2 * PI; /* boundary: not counted */
     }
@@ -231,28 +218,29 @@ typedef struct wsheet {
     /* What ust_develop_mesh achieves (double and float builds), asserted with a margin:
      * the largest equivalent strain and the largest error of a segment's developed
      * length (mm). Issue 15's targets are 1e-3 and 0.05 mm (SHEET_EQ_MAX, SHEET_LEN_TOL).
-     * From the conformal start every length is within 0.011 mm; the strain stays at
-     * 1.7e-3 to 3.4e-3, the order of the mid-surface meshes' own angle defect (up to
-     * 3e-3 rad per vertex, SHEET_DEFECT_MAX: the polyhedral bends are not exactly
-     * developable, and the per-triangle areas are kept exact). From Floater's ellipse
-     * the minimisation stopped at its Newton cap at 0.086 to 0.81 and up to 11 mm. */
+     * The bends are meshed in rows on their rulings (ust_tess.h, UST_TESS_RULED_RATIO):
+     * the mid surface is an exactly developable polyhedron (angle defect below 3e-14 rad,
+     * 9e-7 on the hat at K 0.3, whose flats tilt through the thickness) and the strain
+     * stays at 2.0e-7, 4.0e-7, 4.6e-5 and 3.8e-7 (double build; 1.3e-4 to 1.3e-3 in the float
+     * build, whose development is not exact); before, with a lattice across the bends,
+     * 1.9e-3 to 3.4e-3 at an angle defect of 2.1e-3 to 3.1e-3 rad. */
     double eq_now, len_now;
 } wsheet;
 
 static const wsheet sheets[4] = {
-    {"fixtures/iges/sheet_l.igs", 2, 3, 30, 0, 3, {{50, 0}, {0, PI / 2}, {40, 0}}, 3e-3, 0.05},
+    {"fixtures/iges/sheet_l.igs", 2, 3, 30, 0, 3, {{50, 0}, {0, PI / 2}, {40, 0}}, 1e-4, 0.05},
     {"fixtures/iges/sheet_u.igs", 1.5, 4, 30, 0, 5,
-     {{30, 0}, {0, PI / 2}, {60, 0}, {0, PI / 2}, {30, 0}}, 3e-3, 0.05},
+     {{30, 0}, {0, PI / 2}, {60, 0}, {0, PI / 2}, {30, 0}}, 1e-4, 0.05},
     {"fixtures/iges/sheet_hat.igs", 1, 2, 20, 0, 9,
      {{20, 0}, {0, -PI / 2}, {25, 0}, {0, PI / 2}, {40, 0}, {0, PI / 2}, {25, 0},
-      {0, -PI / 2}, {20, 0}}, 5e-3, 0.05},
-    {"fixtures/iges/sheet_hole.igs", 2, 2.5, 30, 6, 3, {{60, 0}, {0, PI / 3}, {35, 0}}, 4e-3,
+      {0, -PI / 2}, {20, 0}}, 2e-4, 0.05},
+    {"fixtures/iges/sheet_hole.igs", 2, 2.5, 30, 6, 3, {{60, 0}, {0, PI / 3}, {35, 0}}, 1e-4,
      0.05}};
 
 /* Targets of issue 15 for the sheet solids. */
 #ifdef UST_REAL_FLOAT
 #define SHEET_AREA_REL 2e-4
-#define SHEET_EQ_MAX 2e-3
+#define SHEET_EQ_MAX 2e-3 /* the float development: 1.3e-4 to 1.3e-3 measured */
 #define SHEET_LEN_TOL 0.05
 #else
 #define SHEET_AREA_REL 1e-4 /* 0.01 % */
@@ -267,10 +255,14 @@ static const wsheet sheets[4] = {
 #define JTOL 1e-6
 #endif
 /* Largest angle defect (rad) at an interior vertex of a mid surface. The bends' vertices lie
- * on the cylinder but not in rows along its generators, so the polyhedral mesh is not
- * exactly developable: 2.1e-3 to 3.1e-3 rad measured at WP_ANGLE 8 (the order of the
- * strain an exact development of the mesh would keep in the bends). */
-#define SHEET_DEFECT_MAX 5e-3
+ * on rulings of the cylinder, in rows through the loops' points, so that the triangles of a
+ * bend lie in planes between two rulings: below 3e-14 rad measured at WP_ANGLE 8 (9e-7 on
+ * the hat at K 0.3; 2.1e-3 to 3.1e-3 rad with a lattice across the bends). */
+#ifdef UST_REAL_FLOAT
+#define SHEET_DEFECT_MAX 1e-4
+#else
+#define SHEET_DEFECT_MAX 5e-6
+#endif
 
 /* Normal turn per triangle edge of the tessellation (degrees): the bends' polyhedral area
  * deficit is about (0.8 angle)^2 / 24 of their area (8 degrees: 8e-4 of the bends, 1e-4
@@ -426,7 +418,12 @@ static void check_sheet(ustt *t, const wsheet *p, double k)
             CHECK_NEAR(seg_err[j], 0, p->len_now);
         }
         CHECK_NEAR(sg * total, flat, p->len_now);
+#ifdef UST_REAL_FLOAT
+        CHECK(s.eq_max <= SHEET_EQ_MAX);
+#else
         CHECK(s.eq_max <= p->eq_now);
+#endif
+        CHECK(s.eq_max <= SHEET_EQ_MAX); /* issue 15's target */
         if (s.eq_max > SHEET_EQ_MAX || worst > SHEET_LEN_TOL || worst < -SHEET_LEN_TOL) {
             WP_SAY("    issue 15 targets not met by the development: equivalent strain "
                         "%.3g (target %g), segment length %+.3g mm (target %g)\n",
