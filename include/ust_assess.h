@@ -82,6 +82,10 @@ typedef enum ust_assess_code {
     UST_AW_INVALID,       /* count blank triangles the strains found turned over or empty
                              (when the development reported none) */
     UST_AW_AREA_P99,      /* value[0] the 99th percentile area error, value[1] the limit */
+    UST_AW_UNCONVERGED,   /* the mesh development stopped before its minimum (count:
+                             its Newton iterations; value[0] its p99 area error): its
+                             shear is above the minimum's, so the strains are likely
+                             too high */
     UST_AW_GRID_MISS,     /* value[0] (true - grid) / true area, value[1] the limit */
     UST_AW_TRIMMED,       /* count = the DE of the trimmed surface */
     UST_AW_UNDERCUT,      /* no direction stamps the part: count triangles, value[0] mm^2
@@ -147,7 +151,8 @@ UST_API ust_assess_form ust_assess_formability(const ust_strain_verdict *v);
  * zone totals (count and area share per ust_zone), the noise band (negative: none) and
  * the largest thinning beyond it (thinning_beyond: false when the blank predicts shear
  * only).
- * Reliability: `reliable` (no method fallback and no flipped triangle) and `flags`.
+ * Reliability: `reliable` (no method fallback, no flipped triangle, and a mesh development
+ * that converged) and `flags`.
  * Warnings: warnings[0..warning_count-1] in ust_assess_code order. */
 typedef struct ust_assessment {
     bool has_stamp;

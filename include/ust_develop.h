@@ -219,6 +219,11 @@ typedef struct ust_mesh_blank {
     size_t flipped_triangles;  /* 0 (see above) */
     uint32_t iterations;       /* Newton iterations of the minimisation */
     uint32_t cg_iterations;    /* conjugate-gradient iterations in them */
+    bool converged;            /* the minimisation ended at its accuracy goal or at a
+                                  stationary point; false: it ran out of iterations or
+                                  could accept no step, so the blank is not yet the
+                                  minimum and its strains may be far too high (the
+                                  assessment then warns, UST_AW_UNCONVERGED) */
 } ust_mesh_blank;
 
 /* Bytes of `out` that ust_develop_mesh needs at most for a mesh of V vertices and T

@@ -117,9 +117,7 @@ typedef struct ust_tess_opts {
     ust_real edge;      /* target edge length, mm; 0: from the tolerance and angle */
     ust_real angle_deg; /* largest normal turn per edge, degrees; <= 0: no angle bound */
     ust_real weld;      /* stitching: loop points of different faces closer than this
-                           are one vertex, mm; <= 0: the tolerance, kept below 0.45 of
-                           the shortest loop segment (not below half the
-                           tolerance; see ust_stitch_faces) */
+                           are one vertex, mm; <= 0: the tolerance */
 } ust_tess_opts;
 
 /* Figures of a tessellation (and of a stitched mesh). */
@@ -205,9 +203,7 @@ UST_API ust_status ust_stitch_size(const ust_face *faces, uint32_t count,
                                    size_t *scratch_bytes, ust_arena *scratch, ust_diag *diag);
 
 /* Tessellates every usable face of faces[0..count-1] (face id = its index) and welds them
- * into one mesh: loop vertices of different faces within o->weld (default: the tolerance,
- * at most 0.45 of the faces' shortest loop segment, at least half the tolerance: a
- * loop sampled finer than the weld would have two of its points welded into one)
+ * into one mesh: loop vertices of different faces within o->weld (default: the tolerance)
  * become one vertex (the one of the lower face index keeps its face id and (u, v));
  * triangles made degenerate by the weld are dropped. Conformity comes from the loops:
  * faces whose shared boundaries are sampled at the same points (the same edge refined by

@@ -26,7 +26,8 @@ void ust_assess_policy_default(ust_assess_policy *p)
 const char *ust_assess_code_name(ust_assess_code c)
 {
     static const char *const names[UST_AW_COUNT] = {
-        "fallback",  "flipped", "nonfinite",      "invalid",    "area_p99",        "grid_miss",
+        "fallback",  "flipped", "nonfinite",      "invalid",    "area_p99",  "unconverged",
+        "grid_miss",
         "trimmed",   "undercut", "edge_on",       "undercut_along", "zero_draft",
         "practical_draft"};
     return (unsigned)c < UST_AW_COUNT ? names[c] : "?";
@@ -123,6 +124,9 @@ static void assess_blank(const ust_assess_input *in, const ust_assess_policy *p,
     } else {
         a->flags |= UST_ASSESS_AREA_OK;
     }
+    if (in->mesh_blank != NULL && !in->mesh_blank->converged) {
+        warn_values(a, UST_AW_UNCONVERGED, in->mesh_blank->iterations, p99, 0, 0);
+    }
     if (in->true_area > 0) {
         miss = (in->true_area - area_3d) / in->true_area;
     }
@@ -131,7 +135,8 @@ static void assess_blank(const ust_assess_input *in, const ust_assess_policy *p,
     } else {
         a->flags |= UST_ASSESS_GRID_OK;
     }
-    a->reliable = !fallback && flipped == 0;
+    a->reliable = !fallback && flipped == 0 &&
+                  (in->mesh_blank == NULL || in->mesh_blank->converged);
 }
 
 /* Triangles of side `side` along unit u with a draft above tol but below min_deg: their

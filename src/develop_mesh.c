@@ -156,6 +156,7 @@ typedef struct mdev {
     ust_real abar;  /* mean part area of a real triangle */
     ust_real etiny; /* an energy this small is zero (developable: isometric) */
     uint32_t iters, cgits;
+    bool settled;       /* the second stage ended at its goal or a stationary point */
 } mdev;
 
 static ust_vec3 P3(const mdev *c, uint32_t v)
@@ -976,14 +977,18 @@ static bool area_within(const mdev *c, ust_vec2 *sum, ust_real tau)
 
 
 /* One stage of inexact Newton at area weight wa. vec: g, d (NV ust_vec2 each), then r,
- * p, Ap (NV fv2 each). */
-static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
+ * p, Ap (NV fv2 each). True when the stage ended where it should: its accuracy goal, a
+ * stationary point (no descent left, the energy no longer falling); false when it ran out
+ * of iterations or no step could be accepted (the blank is then not the minimiser's, and
+ * its strains can be far from the part's: the dome panel's hole came back as a star). */
+static bool newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
 {
     ust_vec2 *g = (ust_vec2 *)vec, *d = g + c->NV;
     fv2 *r = (fv2 *)(void *)(d + c->NV), *p = r + c->NV, *Ap = p + c->NV;
     ust_vec2 *sum = (ust_vec2 *)(void *)r; /* after the solve: per-component sums */
     int it, cgmax = MESH_CG;
     uint32_t v, t;
+    bool settled = false;
     c->wa = wa;
     /* the cap of conjugate-gradient iterations grows like their need (the square root of
      * the size) above 20000 vertices, to 4x */
@@ -1008,6 +1013,7 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
         }
         rz0 = rz;
         if (!(rz0 > 0) || !(E > c->etiny)) {
+            settled = true;
             break;
         }
         for (cg = 0; cg < cgmax; cg++) {
@@ -1069,14 +1075,17 @@ static void newton(mdev *c, ust_real wa, int iters, void *vec, float *pre)
         }
         c->iters++;
         if (!(E - E1 > STALL_REL * E)) {
+            settled = true;
             break;
         }
         /* the accuracy a blank needs: its area error within the goal, and the shear no
          * longer falling by more than MESH_GOAL_STALL of the energy per step */
         if (wa > 1 && !(E - E1 > MESH_GOAL_STALL * E) && area_within(c, sum, MESH_P99_GOAL)) {
+            settled = true;
             break;
         }
     }
+    return settled;
 }
 
 /* ---- The core: topology, fill, start, minimisation ---------------------------------------- */
@@ -1558,8 +1567,8 @@ static ust_status core(mdev *c, ust_vec2 *xout, ust_arena *scratch, ust_diag *di
         goto done;
     }
     c->iters = 0;
-    newton(c, MESH_W0, MESH_IT0, vec, pre);
-    newton(c, MESH_W1, MESH_IT1, vec, pre);
+    (void)newton(c, MESH_W0, MESH_IT0, vec, pre); /* the shape stage: a start for the next */
+    c->settled = newton(c, MESH_W1, MESH_IT1, vec, pre);
     f = count_flips(c, c->x);
     if (f > 0) { /* every accepted step was checked: this cannot happen */
         st = ust_diag_set(diag, UST_ERANGE, "develop mesh: %zu triangles inverted", f);
@@ -1894,6 +1903,7 @@ ust_status ust_develop_mesh(const ust_mesh *mesh, const ust_develop_opts *o, ust
     b->flipped_triangles = nflip;
     b->iterations = c.iters;
     b->cg_iterations = c.cgits;
+    b->converged = c.settled;
     return UST_OK;
 fail:
     ust_arena_restore(scratch, ms);

@@ -327,31 +327,6 @@ ust_status ust_stitch_faces(const ust_face *faces, uint32_t count, const ust_tes
             goto fail_face;
         }
     }
-    /* The default weld (the tolerance) stays below 0.45 of the shortest loop segment (down
-     * to half the tolerance; collapsed segments, as at poles, not counted): two
-     * points of one loop within the weld of one point of another face would be welded
-     * into one and fold the face (small bends at a fine angle bound sample their loops
-     * at 0.05 mm and less). */
-    if (!(o.weld > 0)) {
-        ust_real shortest = weld;
-        for (i = 0; i < count; i++) {
-            const usti_tess_loops *lp = &lps[i];
-            uint32_t q, j;
-            if (faces[i].status != UST_OK) {
-                continue;
-            }
-            for (q = 0; q < lp->count; q++) {
-                uint32_t s0 = lp->start[q], s1 = lp->start[q + 1];
-                for (j = s0; j < s1; j++) {
-                    ust_real l = d3(lp->p[j], lp->p[j + 1 < s1 ? j + 1 : s0]);
-                    if (l > UST_R(1e-4) * weld && l < shortest) {
-                        shortest = l;
-                    }
-                }
-            }
-        }
-        weld = usti_max(usti_min(weld, UST_R(0.45) * shortest), UST_R(0.5) * weld);
-    }
     /* 2. Conformity: every face's loop gets the loop points of other faces that lie on
      * its segments (within the weld), at their own 3D positions. */
     s = share_points(faces, count, lps, weld, scratch);

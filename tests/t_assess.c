@@ -225,3 +225,33 @@ void test_assess_blank_and_strain(ustt *t)
     CHECK(strcmp(ust_assess_code_name(UST_AW_COUNT), "?") == 0);
     CHECK(strcmp(ust_assess_form_name(UST_FORM_RISK), "risk") == 0);
 }
+
+/* A mesh blank whose minimisation stopped short of its minimum (iteration cap, blocked
+ * step): warned with its steps and p99, and not reliable; converged: neither. */
+void test_assess_mesh_blank_unconverged(ustt *t)
+{
+    ust_mesh_blank mb;
+    ust_assess_input in;
+    ust_assessment a;
+    int k;
+    (void)t;
+    memset(&mb, 0, sizeof mb);
+    mb.area_3d = UST_R(100.0);
+    mb.tri_err_p99 = UST_R(0.0057);
+    mb.iterations = 66;
+    mb.converged = false;
+    memset(&in, 0, sizeof in);
+    in.mesh_blank = &mb;
+    in.true_area = UST_R(100.0);
+    CHECK_OK(ust_assess(&in, NULL, &a, NULL));
+    k = has_code(&a, UST_AW_UNCONVERGED);
+    CHECK(k > 0 && !a.reliable);
+    if (k > 0) {
+        CHECK(a.warnings[k - 1].count == 66);
+        CHECK_NEAR(a.warnings[k - 1].value[0], 0.0057, 1e-6);
+    }
+    CHECK(strcmp(ust_assess_code_name(UST_AW_UNCONVERGED), "unconverged") == 0);
+    mb.converged = true;
+    CHECK_OK(ust_assess(&in, NULL, &a, NULL));
+    CHECK(has_code(&a, UST_AW_UNCONVERGED) == 0 && a.reliable);
+}

@@ -338,6 +338,7 @@ void test_develop_mesh_flat_plate_hole(ustt *t)
     me.tri = tri;
     CHECK_OK(ust_develop_mesh(&me, &o, &b, &t->out, &t->scratch, NULL));
     CHECK(b.components == 1 && b.holes == 1 && b.flipped_triangles == 0);
+    CHECK(b.converged); /* its own blank: the minimum is reached, not the cap */
     for (v = 1; v < nv; v++) {
         uint32_t vi = v % (cx + 1), vj = v / (cx + 1);
         double px = (double)(pos[v].x - pos[0].x), py = (double)(pos[v].y - pos[0].y);

@@ -549,6 +549,7 @@ void test_assess_mesh_blank(ustt *t)
     memset(&in, 0, sizeof in);
     mb.area_3d = 1000;
     mb.tri_err_p99 = (ust_real)0.001;
+    mb.converged = true;
     in.mesh_blank = &mb;
     in.true_area = 1000;
     CHECK_OK(ust_assess(&in, NULL, &a, NULL));

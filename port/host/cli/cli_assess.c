@@ -108,6 +108,13 @@ void cli_assess_warning_text(const ust_assessment *a, const ust_assess_warning *
                            "reduces it",
                  100.0 * (double)w->value[0]);
         break;
+    case UST_AW_UNCONVERGED:
+        snprintf(buf, cap, "the development stopped after %zu Newton steps, short of its "
+                           "minimum (area p99 %.2f%%): the blank is more sheared than the "
+                           "part needs, so the strains are likely too high, most near holes "
+                           "and free edges",
+                 w->count, 100.0 * (double)w->value[0]);
+        break;
     case UST_AW_GRID_MISS:
         snprintf(buf, cap, "the grid misses %.2f%% of the surface's area: use a finer --grid",
                  100.0 * (double)w->value[0]);
