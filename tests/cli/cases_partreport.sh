@@ -37,7 +37,7 @@ part.face_table:arr pictures_not_drawn:arr'
         part.face_table.*.worst_zone:str 'part.area_true>93000' blank.faces=9 blank.holes=2 \
         blank.components=1 blank.flipped_triangles=0 strain.worst.face:int \
         strain.equivalent.max_at.face:int visibility.worst_face:int visibility.part.faces=9 \
-        verdict.stampable=true pictures_not_drawn.*.file:str pictures_not_drawn.*.why:str \
+        verdict.stampable=true \
         part.de:null part.grid:null
     begin "partreport: dome panel report.txt: a face table, faces named, 79 columns, no -0"
     grep -q '^Faces (9: ' "$PR/dome/report.txt" &&
@@ -52,13 +52,14 @@ part.face_table:arr pictures_not_drawn:arr'
         "$PR/dome/report.txt" >"$T/long" || no "$(cat "$T/long")"
     live && grep -q -- '-0\.0*[^0-9]' "$PR/dome/report.txt" &&
         no "negative zero: $(grep -- '-0\.0*[^0-9]' "$PR/dome/report.txt" | head -n 1)"
-    begin "partreport: the pictures of the mesh; the strip picture is named as not drawn, why"
-    json_ok "$PR/dome/report.json" pictures#9 pictures_not_drawn#1 \
-        pictures_not_drawn.0.file='"strip.png"' pictures_not_drawn.0.why:str
-    live && { grep -q '^  not drawn   strip.png' "$PR/dome/report.txt" &&
-        grep -q 'Not drawn: strip.png' "$PR/dome/report.html" &&
-        grep -q '<img src="zones.png"' "$PR/dome/report.html" ||
-        no "the pictures drawn and not drawn are not both named"; }
+    begin "partreport: every picture of the mesh is drawn (the strip layout too), none left out"
+    json_ok "$PR/dome/report.json" pictures#10 pictures_not_drawn#0
+    live && { is_png "$PR/dome/strip.png" 64 64 &&
+        ! grep -q '^  not drawn' "$PR/dome/report.txt" &&
+        ! grep -q 'Not drawn:' "$PR/dome/report.html" &&
+        grep -q '<img src="zones.png"' "$PR/dome/report.html" &&
+        grep -q '<img src="strip.png"' "$PR/dome/report.html" ||
+        no "a picture of the whole part is missing or named as not drawn"; }
     begin "partreport: the forming sequence of a whole part is a GIF"
     ust report $PR_ARENA "$FIX/dome_panel.igs" --out "$PR/gif" --size 128x96 --frames 3 --quiet
     rc_is 0 && [ "$(head -c 6 "$PR/gif/forming.gif")" = GIF89a ] || no "no forming.gif"

@@ -529,15 +529,12 @@ static int pictures(cli_env *env, report *r)
         return rc;
     }
 
-    if (r->dstats.have_nest && r->whole) {
-        /* The strip picture fills a grid blank's cells: a mesh's has no variant yet. */
-        r->undrawn[r->undrawn_count++] = "strip.png";
-        r->undrawn_why = "the strip layout picture draws a grid blank's cells and has no "
-                         "mesh variant yet; the strip's figures are in the Blank section";
-    } else if (r->dstats.have_nest) {
+    if (r->dstats.have_nest) {
         ust_diag_clear(&d);
-        st = ust_scene_strip(&r->blank, &r->dstats.nest.best, 3, &so, &img, &env->out,
-                             &env->scratch, &d);
+        st = r->whole ? ust_scene_strip_mesh(&r->dm.b, &r->pm.mesh, &r->dstats.nest.best, 3,
+                                             &so, &img, &env->out, &env->scratch, &d)
+                      : ust_scene_strip(&r->blank, &r->dstats.nest.best, 3, &so, &img,
+                                        &env->out, &env->scratch, &d);
         rc = picture_done(env, r, mo, st, &img, &d, "strip", "strip.png",
                           "The strip layout of a blanking die: placed blanks, pitch, strip "
                           "width and bridge");
