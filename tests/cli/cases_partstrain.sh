@@ -34,13 +34,13 @@ part.components:int part.side:null|str part.thickness_mm:null|num'
         equivalent.max_at.face:null triangle_count=1102 'equivalent.max<0.05'
 
     begin "partstrain: strain of a STEP bracket: the strains of each of its three faces"
-    ust strain "fixtures/step/bracket.stp" --json
+    ust strain --arena-bytes 268435456 "fixtures/step/bracket.stp" --json
     rc_is 0 && json_ok "$T/out" part.faces=3 faces#3 faces.*.face:int faces.*.kind:str \
         faces.*.triangles:int faces.*.area_mm2:num faces.*.equivalent_max:num \
         faces.*.flc_ratio_max:num faces.*.worst_triangle:int faces.1.kind='"cylinder"' \
         'faces.0.area_mm2>1999.9' 'faces.0.area_mm2<2000.1' worst.face:int
     begin "partstrain: the text summary of a part of several faces has a table of them"
-    ust strain "fixtures/step/bracket.stp"
+    ust strain --arena-bytes 268435456 "fixtures/step/bracket.stp"
     rc_is 0 && out_has '^face +kind +triangles' && out_has '^  [0-9]+ +cylinder +[0-9]+ +314\.1'
 
     begin "partstrain: the text summary names the face of every extreme and of the worst"
@@ -118,7 +118,7 @@ stampable:bool hemispherical:bool'
         hemispherical=false 'worst_face>36' 'worst_face<68' 'conflicting_faces.*>36'
 
     begin "partstrain: visibility of a STEP bracket: one stroke, the worst face by #id"
-    ust visibility "fixtures/step/bracket.stp" --json
+    ust visibility --arena-bytes 268435456 "fixtures/step/bracket.stp" --json
     # shellcheck disable=SC2086
     rc_is 0 && json_ok "$T/out" $VIS_SPEC source='"step"' part.faces=3 stampable=true \
         worst_face:int
