@@ -275,8 +275,10 @@ UST_API void ust_skins_opts_default(ust_skins_opts *o);
  * opposite faces, no constant distance, skins not in two groups: the reason is in
  * rep->reason and the diagnostic); UST_EINVAL (NULL arguments, a shell without normals
  * or face ids); UST_ENOMEM. On error *side is untouched and `out` restored; `scratch` is
- * always restored. Memory: out <= the shell's mesh; scratch O(faces + vertices).
- * Time: O(samples x triangles) ray casts (16 per face); for mid with bends of both
+ * always restored. Memory: out <= the shell's mesh; scratch O(faces + vertices +
+ * triangles) (4 bytes per triangle: the triangles sorted by face).
+ * Time: 16 rays per face, each against the faces' boxes and the triangles of the faces
+ * whose box it crosses (O(samples x triangles) at worst); for mid with bends of both
  * senses, plus O(flat vertices x bend vertices of their face). */
 UST_API ust_status ust_skins(const ust_face *faces, uint32_t count, const ust_mesh *shell,
                              const ust_stitch_report *srep, const ust_skins_opts *o,

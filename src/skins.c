@@ -2,8 +2,8 @@
  * SPDX-License-Identifier: MIT
  *
  * Samples: up to SAMPLES vertices of each face, taken at a stride through its vertices.
- * Each casts a ray along its inward normal against every triangle (Moller-Trumbore in
- * double); the nearest hit of another face seeds Newton's method for the closest point
+ * Each casts a ray along its inward normal against the triangles of the other faces whose
+ * bounding box it crosses (Moller-Trumbore in double); the nearest hit of another face seeds Newton's method for the closest point
  * of that face's exact surface. A sample pairs when the two normals are opposite
  * (n . m < -0.9); its distance is exact for exactly offset skins (planes and coaxial
  * cylinders to rounding), so t comes out to 1e-12 relative in double.
@@ -20,46 +20,147 @@ void ust_skins_opts_default(ust_skins_opts *o)
     o->rel_tol = UST_R(0.02);
 }
 
-/* Nearest hit t > eps of the ray p + t d on a triangle of another face; NONE if none. */
-static uint32_t ray_cast(const ust_mesh *m, uint32_t face, ust_vec3 p, ust_vec3 d,
-                         double *tbest, double *bu, double *bv)
+/* The triangles of the shell by face (a counting sort, so each bucket keeps the mesh's
+ * order) with each bucket's bounding box, so that a ray tests only the faces whose box
+ * it crosses: a perforated plate of 606 faces and 2.3 M triangles cast 9696 rays against
+ * every triangle (2.2e10 tests, minutes) before. Bucket `count` holds the triangles of
+ * no face (they count as another face, as before). */
+typedef struct face_buckets {
+    uint32_t count;      /* faces; count + 1 buckets */
+    uint32_t *start;     /* count + 2 offsets into tri */
+    uint32_t *tri;       /* triangle indices, bucket after bucket */
+    double *box;         /* 6 per bucket: lo xyz, hi xyz, padded */
+} face_buckets;
+
+static bool buckets_build(const ust_mesh *m, uint32_t count, face_buckets *fb,
+                          ust_arena *scratch)
 {
-    uint32_t t, best = NONE;
+    uint32_t t, f, k;
+    fb->count = count;
+    fb->start = (uint32_t *)ust_arena_calloc(scratch, (size_t)count + 2, sizeof(uint32_t));
+    fb->tri = UST_NEW(scratch, uint32_t, (size_t)m->triangle_count + 1);
+    fb->box = UST_NEW(scratch, double, 6 * ((size_t)count + 1));
+    if (fb->start == NULL || fb->tri == NULL || fb->box == NULL) {
+        return false;
+    }
+    for (f = 0; f <= count; f++) {
+        double *b = &fb->box[6 * (size_t)f];
+        b[0] = b[1] = b[2] = 1e300;
+        b[3] = b[4] = b[5] = -1e300;
+    }
+    for (t = 0; t < m->triangle_count; t++) {
+        f = m->tface[t] < count ? m->tface[t] : count;
+        fb->start[f + 1]++;
+        for (k = 0; k < 3; k++) {
+            ust_vec3 q = m->pos[m->tri[3 * (size_t)t + k]];
+            double *b = &fb->box[6 * (size_t)f];
+            b[0] = (double)q.x < b[0] ? (double)q.x : b[0];
+            b[1] = (double)q.y < b[1] ? (double)q.y : b[1];
+            b[2] = (double)q.z < b[2] ? (double)q.z : b[2];
+            b[3] = (double)q.x > b[3] ? (double)q.x : b[3];
+            b[4] = (double)q.y > b[4] ? (double)q.y : b[4];
+            b[5] = (double)q.z > b[5] ? (double)q.z : b[5];
+        }
+    }
+    for (f = 0; f <= count; f++) {
+        double *b = &fb->box[6 * (size_t)f];
+        /* padded beyond the triangle test's 1e-9 slack in barycentric coordinates */
+        double pad = 1e-6 * ((b[3] - b[0]) + (b[4] - b[1]) + (b[5] - b[2])) + 1e-9;
+        for (k = 0; k < 3; k++) {
+            b[k] -= pad;
+            b[3 + k] += pad;
+        }
+        fb->start[f + 1] += fb->start[f];
+    }
+    for (t = 0; t < m->triangle_count; t++) {
+        f = m->tface[t] < count ? m->tface[t] : count;
+        fb->tri[fb->start[f]++] = t;
+    }
+    for (f = count + 1; f > 0; f--) { /* the fill moved each start to its bucket's end */
+        fb->start[f] = fb->start[f - 1];
+    }
+    fb->start[0] = 0;
+    return true;
+}
+
+/* True if the ray p + t d, 0 < t < tmax, meets box b (slabs). */
+static bool ray_box(const double *b, const double *p, const double *d, double tmax)
+{
+    double lo = 0, hi = tmax;
+    int k;
+    for (k = 0; k < 3; k++) {
+        if (d[k] == 0) {
+            if (p[k] < b[k] || p[k] > b[3 + k]) {
+                return false;
+            }
+        } else {
+            double t0 = (b[k] - p[k]) / d[k], t1 = (b[3 + k] - p[k]) / d[k];
+            if (t0 > t1) {
+                double x = t0;
+                t0 = t1;
+                t1 = x;
+            }
+            lo = t0 > lo ? t0 : lo;
+            hi = t1 < hi ? t1 : hi;
+            if (lo > hi) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+/* Nearest hit t > eps of the ray p + t d on a triangle of another face; NONE if none.
+ * Among equal t the lowest triangle index wins, as in a scan of every triangle. */
+static uint32_t ray_cast(const ust_mesh *m, const face_buckets *fb, uint32_t face, ust_vec3 p,
+                         ust_vec3 d, double *tbest, double *bu, double *bv)
+{
+    uint32_t best = NONE, f, q;
     double px = (double)p.x, py = (double)p.y, pz = (double)p.z;
     double dx = (double)d.x, dy = (double)d.y, dz = (double)d.z;
+    double pp[3], dd[3];
+    pp[0] = px, pp[1] = py, pp[2] = pz;
+    dd[0] = dx, dd[1] = dy, dd[2] = dz;
     *tbest = 1e300;
-    for (t = 0; t < m->triangle_count; t++) {
-        const uint32_t *v = m->tri + 3 * (size_t)t;
-        ust_vec3 a = m->pos[v[0]], b = m->pos[v[1]], c = m->pos[v[2]];
-        double e1x = (double)b.x - (double)a.x, e1y = (double)b.y - (double)a.y;
-        double e1z = (double)b.z - (double)a.z, e2x = (double)c.x - (double)a.x;
-        double e2y = (double)c.y - (double)a.y, e2z = (double)c.z - (double)a.z;
-        double hx = dy * e2z - dz * e2y, hy = dz * e2x - dx * e2z, hz = dx * e2y - dy * e2x;
-        double det = e1x * hx + e1y * hy + e1z * hz, inv, sx, sy, sz, u, vv, qx, qy, qz, tt;
-        if (m->tface[t] == face || (det > -1e-300 && det < 1e-300)) {
+    for (f = 0; f <= fb->count; f++) {
+        if (f == face || fb->start[f] == fb->start[f + 1] ||
+            !ray_box(&fb->box[6 * (size_t)f], pp, dd, *tbest)) {
             continue;
         }
-        inv = 1.0 / det;
-        sx = px - (double)a.x;
-        sy = py - (double)a.y;
-        sz = pz - (double)a.z;
-        u = (sx * hx + sy * hy + sz * hz) * inv;
-        if (u < -1e-9 || u > 1 + 1e-9) {
-            continue;
-        }
-        qx = sy * e1z - sz * e1y;
-        qy = sz * e1x - sx * e1z;
-        qz = sx * e1y - sy * e1x;
-        vv = (dx * qx + dy * qy + dz * qz) * inv;
-        if (vv < -1e-9 || u + vv > 1 + 1e-9) {
-            continue;
-        }
-        tt = (e2x * qx + e2y * qy + e2z * qz) * inv;
-        if (tt > 1e-9 && tt < *tbest) {
-            *tbest = tt;
-            *bu = u;
-            *bv = vv;
-            best = t;
+        for (q = fb->start[f]; q < fb->start[f + 1]; q++) {
+            uint32_t t = fb->tri[q];
+            const uint32_t *v = m->tri + 3 * (size_t)t;
+            ust_vec3 a = m->pos[v[0]], b = m->pos[v[1]], c = m->pos[v[2]];
+            double e1x = (double)b.x - (double)a.x, e1y = (double)b.y - (double)a.y;
+            double e1z = (double)b.z - (double)a.z, e2x = (double)c.x - (double)a.x;
+            double e2y = (double)c.y - (double)a.y, e2z = (double)c.z - (double)a.z;
+            double hx = dy * e2z - dz * e2y, hy = dz * e2x - dx * e2z, hz = dx * e2y - dy * e2x;
+            double det = e1x * hx + e1y * hy + e1z * hz, inv, sx, sy, sz, u, vv, qx, qy, qz, tt;
+            if (det > -1e-300 && det < 1e-300) { /* the bucket is not `face`'s */
+                continue;
+            }
+            inv = 1.0 / det;
+            sx = px - (double)a.x;
+            sy = py - (double)a.y;
+            sz = pz - (double)a.z;
+            u = (sx * hx + sy * hy + sz * hz) * inv;
+            if (u < -1e-9 || u > 1 + 1e-9) {
+                continue;
+            }
+            qx = sy * e1z - sz * e1y;
+            qy = sz * e1x - sx * e1z;
+            qz = sx * e1y - sy * e1x;
+            vv = (dx * qx + dy * qy + dz * qz) * inv;
+            if (vv < -1e-9 || u + vv > 1 + 1e-9) {
+                continue;
+            }
+            tt = (e2x * qx + e2y * qy + e2z * qz) * inv;
+            if (tt > 1e-9 && (tt < *tbest || (tt == *tbest && t < best))) {
+                *tbest = tt;
+                *bu = u;
+                *bv = vv;
+                best = t;
+            }
         }
     }
     return best;
@@ -280,6 +381,7 @@ ust_status ust_skins(const ust_face *faces, uint32_t count, const ust_mesh *m,
     double *dist, *fdist, t, tol, spread = 0;
     uint8_t *r8;
     ust_skins_report r;
+    face_buckets fb;
     uint32_t groups = 0, g0 = NONE, g1 = NONE;
     double ga[2] = {0, 0};
     if (faces == NULL || m == NULL || srep == NULL || side == NULL || m->nrm == NULL ||
@@ -313,7 +415,8 @@ ust_status ust_skins(const ust_face *faces, uint32_t count, const ust_mesh *m,
     fdist = UST_NEW(scratch, double, (size_t)SAMPLES * (count + 1));
     r8 = (uint8_t *)ust_arena_calloc(scratch, count + 1, 1);
     if (nverts == NULL || seen == NULL || nsamp == NULL || good == NULL || fpar == NULL ||
-        owner == NULL || dist == NULL || fdist == NULL || r8 == NULL) {
+        owner == NULL || dist == NULL || fdist == NULL || r8 == NULL ||
+        !buckets_build(m, count, &fb, scratch)) {
         ust_arena_restore(scratch, ms);
         return ust_arena_oom(scratch, diag, "skins");
     }
@@ -337,7 +440,7 @@ ust_status ust_skins(const ust_face *faces, uint32_t count, const ust_mesh *m,
             continue;
         }
         n = m->nrm[i];
-        hit = ray_cast(m, fc, m->pos[i], usti_v3_scale(n, UST_R(-1.0)), &tt, &bu, &bv);
+        hit = ray_cast(m, &fb, fc, m->pos[i], usti_v3_scale(n, UST_R(-1.0)), &tt, &bu, &bv);
         fdist[(size_t)fc * SAMPLES + nsamp[fc]] = -1;
         nsamp[fc]++;
         if (hit == NONE) {
